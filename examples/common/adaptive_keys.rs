@@ -37,6 +37,7 @@ pub fn set(p: &mut AdaptiveParams<f64>, key: &str, val: &str) {
         "separate_heading" => p.separate_heading = b(),
         "mag_rejection" => p.mag_rejection = b(),
         "mag_hard_iron" => p.mag_hard_iron = b(),
+        "mag_soft_iron" => p.mag_soft_iron = b(),
         "mag_hard_iron_tau" => p.mag_hard_iron_tau = f(),
         "mag_norm_th" => p.mag_norm_th = f(),
         "mag_dip_th_deg" => p.mag_dip_th = f() * deg,

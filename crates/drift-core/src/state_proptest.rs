@@ -223,7 +223,7 @@ impl Pool {
                 undisturbed_t: self.t(),
                 disturbed: self.b(),
             },
-            hard_iron: crate::filters::adaptive::hardiron::HardIron {
+            mag_cal: crate::filters::adaptive::magcal::MagCal {
                 origin: if self.b() { Some(self.v3()) } else { None },
                 pp: core::array::from_fn(|_| self.t()),
                 py: core::array::from_fn(|_| self.t()),
@@ -231,8 +231,11 @@ impl Pool {
                 n: self.t(),
                 since: self.t(),
                 gap: self.t(),
-                offset: self.v3(),
-                radius: self.t(),
+                in_use: crate::filters::adaptive::magcal::Correction {
+                    offset: self.v3(),
+                    soft: if self.b() { Some(nalgebra::Matrix3::from_fn(|_, _| self.t())) } else { None },
+                    radius: self.t(),
+                },
             },
             window: self.window(),
             mag_factor: self.t(),

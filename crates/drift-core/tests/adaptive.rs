@@ -4,7 +4,7 @@
 
 use drift_core::advanced::{estimate_offline, OfflineScratch};
 use drift_core::{Adaptive, AdaptiveParams, Dt, Init, Sample, Step};
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use proptest::prelude::*;
 
 const DT: f64 = 0.01;
@@ -344,6 +344,11 @@ fn without_magnetometer_the_motion_offset_uses_its_own_variance() {
 /// hard-iron offset `o` on its magnetometer: `q(t) = q0 ⊗ exp(α t e₁) ⊗ exp(β t e₂)`, body
 /// rate `B(t)⁻¹ α e₁ + β e₂`.
 fn tumbling_with_hard_iron(n: usize, o: Vector3<f64>) -> (Vec<Sample<f64>>, Vec<UnitQuaternion<f64>>) {
+    tumbling_with_iron(n, Matrix3::identity(), o)
+}
+
+/// The same with soft iron too: the magnetometer reads `a m + o`.
+fn tumbling_with_iron(n: usize, a: Matrix3<f64>, o: Vector3<f64>) -> (Vec<Sample<f64>>, Vec<UnitQuaternion<f64>>) {
     let (e1, e2) = (Vector3::new(0.2, 1.0, 0.1).normalize(), Vector3::new(1.0, -0.3, 0.4).normalize());
     let (alpha, beta) = (0.35, 0.6);
     let q0 = UnitQuaternion::from_euler_angles(0.2, -0.1, 0.7);
@@ -356,7 +361,7 @@ fn tumbling_with_hard_iron(n: usize, o: Vector3<f64>) -> (Vec<Sample<f64>>, Vec<
         |_| Vector3::zeros(),
     );
     for x in &mut s {
-        x.mag = x.mag.map(|m| m + o);
+        x.mag = x.mag.map(|m| a * m + o);
     }
     (s, truth)
 }
@@ -378,4 +383,25 @@ fn hard_iron_offset_is_found_and_removed() {
     let (_, without) = run(AdaptiveParams { mag_hard_iron: false, ..Default::default() }, &s);
     assert_eq!(f.mag_offset(), Vector3::zeros());
     assert_eq!(max_err_deg(&with, &truth, 0), max_err_deg(&without, &truth, 0));
+}
+
+/// Scale errors of 5-8 % and cross-axis terms of 3 % with the offset: the ellipsoid fit
+/// removes the heading error the sphere leaves (it turns with the orientation).
+#[test]
+fn soft_iron_is_found_and_removed() {
+    let a = Matrix3::new(1.08, 0.03, -0.02, 0.03, 0.95, 0.03, -0.02, 0.03, 1.0);
+    let o = Vector3::new(12.0, -8.0, 15.0);
+    let (s, truth) = tumbling_with_iron(15_000, a, o);
+    let (f, with) = run(AdaptiveParams::default(), &s);
+    let (g, sphere) = run(AdaptiveParams { mag_soft_iron: false, ..Default::default() }, &s);
+    assert!((f.mag_offset() - o).norm() < 0.5, "offset {:?}", f.mag_offset());
+    let sa = f.mag_soft_iron() * a;
+    assert!((sa / (sa.trace() / 3.0) - Matrix3::identity()).abs().max() < 0.01, "S a = {sa}");
+    assert_eq!(g.mag_soft_iron(), Matrix3::identity());
+    let (e_with, e_sphere) = (max_err_deg(&with, &truth, 10_000), max_err_deg(&sphere, &truth, 10_000));
+    eprintln!("soft iron: last 50 s max error {e_with:.2}° with the ellipsoid, {e_sphere:.2}° with the sphere");
+    assert!(
+        e_with < 1.0 && e_with < 0.5 * e_sphere,
+        "last 50 s: {e_with:.2}° with the ellipsoid, {e_sphere:.2}° sphere"
+    );
 }

@@ -250,9 +250,9 @@ fn state_sizes() {
     assert!(size_of::<LeakState<f32>>() <= 360);
     // The adaptive filter carries the motion classifier's window (its `motion_gains`), the
     // offset's covariance and filtered regressors, the saturation stage's state,
-    // parameters and coefficients and the hard-iron fit's normal equations; the stage the
-    // leak's state and parameters (4864 bytes measured).
-    assert!(size_of::<Pipeline<f32>>() <= 4900);
+    // parameters and coefficients and the magnetometer fit's normal equations (the
+    // ellipsoid's 9 × 9); the stage the leak's state and parameters (5064 bytes measured).
+    assert!(size_of::<Pipeline<f32>>() <= 5100);
 }
 
 #[test]

@@ -4,6 +4,7 @@
 //! ([`super::mag`]).
 
 use super::coeffs::Coeffs;
+use super::magcal::Correction;
 use super::params::AdaptiveParams;
 use super::state::AdaptiveState;
 use super::{acc, gyro, mag};
@@ -14,7 +15,7 @@ use crate::quat::small::mul_z;
 use crate::sample::{dt_ok, finite3, Sample};
 use crate::saturation::{up_in_sensor, SaturationDiagnostics, StageCoef};
 use crate::Real;
-use nalgebra::{UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 /// The adaptive orientation filter: VQF's inclination and heading corrections (Laidig &
 /// Seel, Information Fusion 91, 2023), gyroscope offset at every rest phase and in motion,
@@ -98,19 +99,26 @@ impl<T: Real> Adaptive<T> {
     /// The magnetometer's hard-iron offset in use, uT, sensor frame (subtracted from every
     /// field sample; zero until the fit passes its tests, and without `mag_hard_iron`).
     pub fn mag_offset(&self) -> Vector3<T> {
-        self.state.hard_iron.offset
+        self.state.mag_cal.in_use.offset
     }
 
-    /// The radius (uT) of the hard-iron fit in use.
-    pub(crate) fn mag_radius(&self) -> T {
-        self.state.hard_iron.radius
+    /// The magnetometer's soft-iron matrix in use (symmetric; applied to every field sample
+    /// after the offset; the identity until the ellipsoid fit passes its tests, and without
+    /// `mag_soft_iron`).
+    pub fn mag_soft_iron(&self) -> Matrix3<T> {
+        self.state.mag_cal.in_use.soft.unwrap_or_else(Matrix3::identity)
     }
 
-    /// Fixes the hard-iron offset in use (the offline passes, with `mag_hard_iron` off, use
-    /// the first pass's final fit from the start).
-    pub(crate) fn set_mag_offset(&mut self, o: Vector3<T>) {
-        if finite3(&o) {
-            self.state.hard_iron.offset = o;
+    /// The magnetometer correction in use (offset, soft iron, radius).
+    pub(crate) fn mag_correction(&self) -> Correction<T> {
+        self.state.mag_cal.in_use
+    }
+
+    /// Fixes the magnetometer correction in use (the offline passes, with `mag_hard_iron`
+    /// off, use the first pass's final fit from the start).
+    pub(crate) fn set_mag_correction(&mut self, c: Correction<T>) {
+        if c.is_finite() {
+            self.state.mag_cal.in_use = c;
         }
     }
 

@@ -25,12 +25,19 @@ pub(super) fn update<T: Real>(
     dt: T,
 ) -> Option<UnitQuaternion<T>> {
     let q6m = st.q_acc_gyr(q6);
-    if p.mag_hard_iron && st.hard_iron.update(m, c.hard_iron_inv_tau, dt) {
-        // The corrected field is a new field: the disturbance detector learns it again.
+    let uncorrected = st.mag_cal.in_use.is_none();
+    if p.mag_hard_iron && st.mag_cal.update(m, c.hard_iron_inv_tau, p.mag_soft_iron, dt) {
+        // The corrected field is a new field: the disturbance detector learns it again; and
+        // when it is the first correction and a large one, the heading, which followed a
+        // field wrong by up to tens of degrees, converges to it as at the start (averaging
+        // it, not trusting one sample).
         st.mag.reference = None;
+        if p.fast_start && uncorrected && st.mag_cal.in_use.is_large() {
+            st.mag_init_k = T::one();
+        }
     }
-    // The offset in use (zero unless the fit found one, or the offline passes set it).
-    let m = m - st.hard_iron.offset;
+    // The correction in use (none unless the fit found one, or the offline passes set it).
+    let m = st.mag_cal.in_use.apply(m);
     let m_e = q6m * m;
     let norm = m_e.norm();
     let dip = (m_e.z / norm).max(-T::one()).min(T::one()).asin();

@@ -111,9 +111,13 @@ pub struct AdaptiveParams<T: Real> {
     pub mag_norm_th: T,
     /// Fit the magnetometer's hard-iron offset from the take and subtract it once the data
     /// observe it in every direction and it explains the variation of the field norm
-    /// (`hardiron.rs`: an uncalibrated magnetometer, or one next to magnetised parts of
+    /// (`magcal/mod.rs`: an uncalibrated magnetometer, or one next to magnetised parts of
     /// the device). Default `true`.
     pub mag_hard_iron: bool,
+    /// Fit the soft-iron (scale and cross-axis) errors with the offset, an ellipsoid, where
+    /// the take turns the sensor through most directions and the ellipsoid explains what
+    /// the sphere leaves (`magcal/soft.rs`); needs `mag_hard_iron`. Default `true`.
+    pub mag_soft_iron: bool,
     /// Memory of the hard-iron fit, s: the first `mag_hard_iron_tau` are averaged, later
     /// samples forgotten with this time constant. Default 120.
     pub mag_hard_iron_tau: T,
@@ -224,6 +228,7 @@ impl<T: Real> Default for AdaptiveParams<T> {
             mag_rejection: true,
             mag_norm_th: T::lit(0.1),
             mag_hard_iron: true,
+            mag_soft_iron: true,
             mag_hard_iron_tau: T::lit(120.0),
             mag_dip_th: T::lit(10.0 * DEG),
             mag_current_tau: T::lit(0.05),

@@ -2,7 +2,7 @@
 //! resume a run), and its validation for `set_state`.
 
 use super::bias::Bias;
-use super::hardiron::HardIron;
+use super::magcal::MagCal;
 use super::magdist::MagDist;
 use super::params::AdaptiveParams;
 use crate::diagnostics::Diagnostics;
@@ -53,8 +53,8 @@ pub struct AdaptiveState<T: Real> {
     pub(crate) rest: RestState<T>,
     /// Magnetic disturbance detector.
     pub(crate) mag: MagDist<T>,
-    /// The magnetometer's hard-iron fit (`mag_hard_iron`).
-    pub(crate) hard_iron: HardIron<T>,
+    /// The magnetometer's hard- and soft-iron fit (`mag_hard_iron`, `mag_soft_iron`).
+    pub(crate) mag_cal: MagCal<T>,
     /// Motion classifier over a sliding window (`motion_gains`).
     pub(crate) window: WindowState<T>,
     /// Heading gain factor of the last magnetometer step (1 trusted, 0 paused).
@@ -79,7 +79,7 @@ pub struct AdaptiveState<T: Real> {
 /// and copying it every step cost a tenth of the step), the saturation stage's state (it
 /// runs in front of the filter on the raw, finite gyroscope sample and keeps what it saw,
 /// as a separate stage would; copying its ~1.3 kB every step cost a seventh of the step),
-/// the hard-iron fit (it too only averages the raw finite field) and the step counters. Listed once
+/// the magnetometer fit (it too only averages the raw finite field) and the step counters. Listed once
 /// here; a field of `AdaptiveState` missing from the list does not compile (the exhaustive
 /// pattern in `rollback_point`).
 macro_rules! rollback {
@@ -95,7 +95,7 @@ macro_rules! rollback {
             #[inline(always)]
             pub(super) fn rollback_point(&self) -> Rollback<T> {
                 // Every field is either restored or named here as kept.
-                let AdaptiveState { $($f: _,)* window: _, sat: _, hard_iron: _, diag: _ } = self;
+                let AdaptiveState { $($f: _,)* window: _, sat: _, mag_cal: _, diag: _ } = self;
                 Rollback { $($f: self.$f,)* }
             }
 
@@ -152,7 +152,7 @@ impl<T: Real> AdaptiveState<T> {
             rz_lp: (Vector3::zeros(), T::zero(), false),
             rest: RestState::default(),
             mag: MagDist::default(),
-            hard_iron: HardIron::default(),
+            mag_cal: MagCal::default(),
             window: WindowState::default(),
             mag_factor: T::one(),
             acc_rejected: 0,
@@ -192,7 +192,7 @@ impl<T: Real> AdaptiveState<T> {
                 && self.bias.is_valid()
                 && self.rest.is_valid()
                 && self.mag.is_finite()
-                && self.hard_iron.is_finite()
+                && self.mag_cal.is_finite()
                 && self.window.is_valid()
                 && self.coeff_dt.finite()
                 && self.coeff_dt >= T::zero(),

@@ -45,7 +45,7 @@
 //! as a [`Dt`]: fixed, or per sample from timestamps.
 
 use super::filter::Adaptive;
-use super::hardiron::HardIron;
+use super::magcal::{Correction, MagCal};
 use super::params::AdaptiveParams;
 use crate::diagnostics::Diagnostics;
 use crate::filter::Init;
@@ -157,14 +157,14 @@ pub fn estimate_offline_refined<T: Real>(
         stash(&mut out[i], f.bias_variances());
     }
     let diagnostics = f.diagnostics();
-    // The hard-iron offset the whole take gave: every later pass uses it from the first
+    // The magnetometer correction the whole take gave: every later pass uses it from the first
     // sample on if it fits the whole take; otherwise (a magnet carried for a while: a hard
     // iron only while it is carried) none (simulated takes with a magnet carried 20 s a
     // minute: 3.23° without, 4.23° with the final offset throughout, 4.43° with each pass
     // fitting its own).
-    let mag_offset = f.mag_offset();
-    let whole_take = mag_offset != Vector3::zeros() && HardIron::fits_take(&mag_offset, f.mag_radius(), samples);
-    let mag_offset = if whole_take { mag_offset } else { Vector3::zeros() };
+    let mag_cal = f.mag_correction();
+    let whole_take = !mag_cal.is_none() && MagCal::fits_take(&mag_cal, samples);
+    let mag_cal = if whole_take { mag_cal } else { Correction::default() };
     // ... and the offset backward, fused with the forward one by inverse variance per axis
     // (a vertical axis of a 6D take is observed in motion only while it is tilted: one pass
     // may know it well where the other does not). The backward pass starts from the
@@ -203,11 +203,11 @@ pub fn estimate_offline_refined<T: Real>(
     fixed.tau_mag = params.offline_tau_mag;
     fixed.mag_disturbed_factor = params.offline_mag_disturbed_factor;
     fixed.mag_hard_iron = false;
-    smooth(&fixed, init, samples, bias, var, out, dt, mag_offset);
+    smooth(&fixed, init, samples, bias, var, out, dt, mag_cal);
     let refine = if samples.iter().any(|s| s.mag.is_some()) { refine } else { 0 };
     for _ in 0..refine {
         refine_offsets(samples, rest, out, bias, dt);
-        smooth(&fixed, init, samples, bias, var, out, dt, mag_offset);
+        smooth(&fixed, init, samples, bias, var, out, dt, mag_cal);
     }
     OfflineReport { n, rest_phases: phases, start, diagnostics }
 }

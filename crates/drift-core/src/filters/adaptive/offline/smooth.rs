@@ -2,6 +2,7 @@
 //! fixed, blended by inverse relative heading variance.
 
 use super::super::filter::Adaptive;
+use super::super::magcal::Correction;
 use super::super::params::AdaptiveParams;
 use crate::filter::Init;
 use crate::pipeline::Dt;
@@ -10,8 +11,8 @@ use crate::Real;
 use nalgebra::{UnitQuaternion, Vector3};
 
 /// Steps 2 and 3: the forward pass writes `out` and `var`, the backward pass blends into
-/// `out`. All slices have the same non-zero length. Both passes subtract the hard-iron
-/// offset `mag_offset` from every field sample.
+/// `out`. All slices have the same non-zero length. Both passes apply the magnetometer
+/// correction `mag_cal` to every field sample.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn smooth<T: Real>(
     fixed: &AdaptiveParams<T>,
@@ -21,13 +22,13 @@ pub(super) fn smooth<T: Real>(
     var: &mut [T],
     out: &mut [UnitQuaternion<T>],
     dt: Dt<'_, T>,
-    mag_offset: Vector3<T>,
+    mag_cal: Correction<T>,
 ) {
     let n = samples.len();
     let fixed = *fixed;
     let tau = if fixed.tau_mag > T::zero() { fixed.tau_mag } else { T::one() };
     let mut f = Adaptive::new(fixed, init);
-    f.set_mag_offset(mag_offset);
+    f.set_mag_correction(mag_cal);
     let mut first_ref = None;
     let mut conf = Confidence::new(tau);
     for (i, (((s, b), o), v)) in samples.iter().zip(bias.iter()).zip(out.iter_mut()).zip(var.iter_mut()).enumerate() {
@@ -44,7 +45,7 @@ pub(super) fn smooth<T: Real>(
     // magnet left in place must not become the reference); each of its orientations is
     // blended into `out` as soon as it is known.
     let mut g = Adaptive::new(fixed, Init::Given(out[n - 1]));
-    g.set_mag_offset(mag_offset);
+    g.set_mag_correction(mag_cal);
     g.set_mag_reference(first_ref);
     let mut conf = Confidence::new(tau);
     for i in (0..n).rev() {
