@@ -49,7 +49,7 @@ use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
 /// Largest field magnitude the fit takes, uT (magnetometer ranges end below 5000 uT).
 const MAX_FIELD: f64 = 1e4;
 /// Least time between two samples taken into the means, s.
-pub(crate) const TAKE_T: f64 = 0.02;
+pub(crate) const TAKE_T: f64 = 0.033;
 /// Seconds between two solves of the normal equations.
 pub(crate) const SOLVE_T: f64 = 0.25;
 /// Smallest spread of the samples around their mean, as a fraction of the radius, in
@@ -198,7 +198,8 @@ impl<T: Real> MagCal<T> {
 
     /// Takes the field sample `m` (uT, finite), `dt` s after the previous one, into the
     /// means if [`TAKE_T`] has passed since the last one taken (the fit needs directions,
-    /// not every sample: at most 50 per second), with forgetting time constant
+    /// not every sample: at most 30 per second, which keeps the ellipsoid's 55 running means at
+    /// ~16 instructions per update at 100 Hz), with forgetting time constant
     /// `1 / inv_tau`; every [`SOLVE_T`] seconds solves the fit (the ellipsoid too with
     /// `soft_iron`). Returns `true` when the correction in use changed by more than
     /// [`CHANGE`] of the radius (or [`soft::CHANGE`] of the matrix).
