@@ -157,11 +157,15 @@ impl<T: Real> AxisBridge<T> {
         n
     }
 
-    fn push(&mut self, x: T) {
-        let head = usize::from(self.head) % RING;
+    #[inline(always)]
+    pub(super) fn push(&mut self, x: T) {
+        // Every sample of every axis: no division (a state from `set_state` may hold any
+        // `head`; it is taken modulo RING only then).
+        let head = usize::from(self.head);
+        let head = if head < RING { head } else { head % RING };
         self.ring[head] = x;
-        self.head = ((head + 1) % RING) as u8;
-        self.len = (usize::from(self.len) + 1).min(RING) as u8;
+        self.head = if head + 1 < RING { head as u8 + 1 } else { 0 };
+        self.len = if usize::from(self.len) < RING { self.len + 1 } else { RING as u8 };
     }
 
     /// Drops the newest `n` samples (a plateau confirmed late).

@@ -49,17 +49,13 @@ pub struct ChannelState<T: Real> {
     pub entry: T,
 }
 
-/// Detection state of one axis: the positive and negative channel and the last sample.
+/// Detection state of one axis: the positive and negative channel.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct AxisState<T: Real> {
     /// `+x` side.
     pub pos: ChannelState<T>,
     /// `−x` side.
     pub neg: ChannelState<T>,
-    /// The last finite samples of the axis, newest first.
-    pub prev: [T; 3],
-    /// How many of `prev` are real samples (a run needs its history to have an entry).
-    pub seen: u8,
 }
 
 /// Detection state of one three-axis sensor.
@@ -67,6 +63,11 @@ pub struct AxisState<T: Real> {
 pub struct RailState<T: Real> {
     /// Per axis.
     pub axes: [AxisState<T>; 3],
+    /// The last two samples, newest first (stored as given, read with a non-finite value
+    /// as 0; every axis of a sample is taken together).
+    pub prev: [Vector3<T>; 2],
+    /// How many of `prev` are real samples (a run needs its history to have an entry).
+    pub seen: u8,
 }
 
 /// What detection says about one sample of one axis.
@@ -159,7 +160,7 @@ impl<T: Real> RailCoef<T> {
 /// One sample of one sign channel; `v > 0`, `h` the last three samples on the same sign
 /// (newest first, may be ≤ 0).
 #[inline(always)]
-fn channel_step<T: Real>(p: &RailCoef<T>, c: &mut ChannelState<T>, v: T, h: [T; 3], seen: u8) -> AxisClip {
+fn channel_step<T: Real>(p: &RailCoef<T>, c: &mut ChannelState<T>, v: T, h: [T; 2], seen: u8) -> AxisClip {
     let mut out = AxisClip::default();
     let wob = p.wob;
     if let Some(r) = c.rail {
@@ -223,11 +224,7 @@ fn channel_step<T: Real>(p: &RailCoef<T>, c: &mut ChannelState<T>, v: T, h: [T; 
 /// rail lies far above them. Most samples of most takes are quiet: detection then costs a
 /// comparison per axis.
 #[inline(always)]
-fn axis_step<T: Real>(p: &RailCoef<T>, a: &mut AxisState<T>, x: T) -> AxisClip {
-    let h = a.prev.map(|v| if v.finite() { v } else { T::zero() });
-    let seen = a.seen.min(3);
-    a.prev = [x, h[0], h[1]];
-    a.seen = (seen + 1).min(3);
+fn axis_step<T: Real>(p: &RailCoef<T>, a: &mut AxisState<T>, x: T, h: [T; 2], seen: u8) -> AxisClip {
     if p.threshold.is_none() && x.abs() < p.quiet {
         a.pos.run = 0;
         a.neg.run = 0;
@@ -269,8 +266,26 @@ pub(crate) fn sensor_step<T: Real>(
     v: &Vector3<T>,
     counts: &mut ClipCounts,
 ) -> [AxisClip; 3] {
-    let out =
-        [axis_step(c, &mut s.axes[0], v[0]), axis_step(c, &mut s.axes[1], v[1]), axis_step(c, &mut s.axes[2], v[2])];
+    let (h0, h1) = (s.prev[0], s.prev[1]);
+    let seen = s.seen.min(2);
+    s.prev = [*v, h0];
+    s.seen = (seen + 1).min(2);
+    if c.threshold.is_none() && v.iter().all(|x| x.abs() < c.quiet) {
+        // A quiet sample on every axis (the common case): no run can hold it.
+        for a in &mut s.axes {
+            a.pos.run = 0;
+            a.neg.run = 0;
+        }
+        counts.record(false, 0, 0, 0);
+        return [AxisClip::default(); 3];
+    }
+    let z = |v: T| if v.finite() { v } else { T::zero() };
+    let h = |i: usize| [z(h0[i]), z(h1[i])];
+    let out = [
+        axis_step(c, &mut s.axes[0], v[0], h(0), seen),
+        axis_step(c, &mut s.axes[1], v[1], h(1), seen),
+        axis_step(c, &mut s.axes[2], v[2], h(2), seen),
+    ];
     let any = out[0].clipped | out[1].clipped | out[2].clipped;
     let late = out[0].late.max(out[1].late).max(out[2].late);
     let flag = |b: bool| u32::from(b);

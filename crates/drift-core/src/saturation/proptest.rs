@@ -183,8 +183,10 @@ pub(crate) fn scramble<T: Real>(s: &mut SaturationState<T>, v: &[f64], n: &[u16]
             c.hi = next();
             c.entry = next();
         }
-        a.prev = [next(), next(), next()];
-        a.seen = count() as u8;
+    }
+    for r in [&mut s.gyro_rails, &mut s.acc_rails] {
+        r.prev = [Vector3::new(next(), next(), next()), Vector3::new(next(), next(), next())];
+        r.seen = count() as u8;
     }
     for b in &mut s.axes {
         for r in &mut b.ring {

@@ -274,15 +274,26 @@ fn step<T: Real>(
     let frame = st.frame;
     let mut excess = Vector3::zeros();
     let mut sign = [T::zero(); 3];
-    for i in 0..3 {
-        let side = clip[i].clipped.then(|| (if clip[i].sign >= 0 { T::one() } else { -T::one() }, clip[i].late));
-        let o = st.axes[i].begin(g[i], side, &frame, &Vector3::ith(i, T::one()), &c.bridge);
-        if o.closed && o.catch_up != Vector3::zeros() {
-            st.diag.catch_ups = st.diag.catch_ups.saturating_add(1);
+    if !any && st.axes.iter().all(|a| matches!(a.phase, Phase::Idle)) {
+        // Nothing clipped and no interval open (almost every sample): each axis only
+        // remembers the sample (all `AxisBridge::begin` does then).
+        for (a, &x) in st.axes.iter_mut().zip(g.iter()) {
+            a.push(x);
         }
-        excess += o.catch_up / dt;
-        if let Some((sg, _)) = side {
-            sign[i] = sg;
+    } else {
+        for i in 0..3 {
+            let side = clip[i].clipped.then(|| (if clip[i].sign >= 0 { T::one() } else { -T::one() }, clip[i].late));
+            let o = st.axes[i].begin(g[i], side, &frame, &Vector3::ith(i, T::one()), &c.bridge);
+            if o.closed {
+                // Only a closing interval catches up (zero otherwise).
+                if o.catch_up != Vector3::zeros() {
+                    st.diag.catch_ups = st.diag.catch_ups.saturating_add(1);
+                }
+                excess += o.catch_up / dt;
+            }
+            if let Some((sg, _)) = side {
+                sign[i] = sg;
+            }
         }
     }
 
