@@ -35,6 +35,8 @@ pub struct RecoveryCoef<T: Real> {
     pub decay_qs: T,
     /// Decay factor per step in motion.
     pub decay_motion: T,
+    /// Square of `qs_rate`, (rad/s)² (NaN when no rate qualifies).
+    pub qs_rate2: T,
 }
 
 fn decay<T: Real>(tau: T, dt: T, zero: T) -> T {
@@ -52,7 +54,12 @@ fn decay<T: Real>(tau: T, dt: T, zero: T) -> T {
 impl<T: Real> RecoveryCoef<T> {
     /// Coefficients for `dt` (s).
     pub fn new(p: &RecoveryParams<T>, dt: T) -> Self {
-        Self { decay_qs: decay(p.tau_quasi_static, dt, T::zero()), decay_motion: decay(p.tau_motion, dt, T::one()) }
+        Self {
+            decay_qs: decay(p.tau_quasi_static, dt, T::zero()),
+            decay_motion: decay(p.tau_motion, dt, T::one()),
+            // `|ω| < qs_rate` as `|ω|² < qs_rate²` (no rate is below a negative or NaN bound).
+            qs_rate2: if p.qs_rate > T::zero() { p.qs_rate * p.qs_rate } else { T::lit(f64::NAN) },
+        }
     }
 }
 
@@ -80,8 +87,9 @@ pub struct RecoveryIn<T: Real> {
     pub acc_norm: Option<T>,
     /// Any accelerometer axis clipped.
     pub acc_clipped: bool,
-    /// `|ω|` of the corrected rate, rad/s.
-    pub rate: T,
+    /// `|ω|²` of the corrected rate, (rad/s)² (compared with the square of the quasi-static
+    /// rate: no square root per sample).
+    pub rate2: T,
     /// Angle the bridge made up in this sample (excess and catch-up), rad, ≥ 0.
     pub bridged: T,
     /// A gyroscope axis is clipped.
@@ -106,7 +114,7 @@ impl<T: Real> RecoveryState<T> {
         let untrusted = bad || self.hold > T::zero();
         let qs = !untrusted
             && !x.gyro_clipped
-            && x.rate < p.qs_rate
+            && x.rate2 < c.qs_rate2
             && x.acc_norm.is_some_and(|n| (n - p.gravity).abs() < p.qs_acc);
         let mut s = if self.sigma.finite() { self.sigma.max(T::zero()) } else { T::zero() };
         s *= if qs { c.decay_qs } else { c.decay_motion };

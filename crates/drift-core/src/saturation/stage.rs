@@ -105,6 +105,7 @@ struct Coef<T: Real> {
     bridge: BridgeCoef<T>,
     rec: RecoveryCoef<T>,
     lambda: T,
+    lever_min_rate2: T,
 }
 
 impl<T: Real> Coef<T> {
@@ -123,6 +124,17 @@ impl<T: Real> Coef<T> {
             bridge: BridgeCoef { fit, first_len, max_rate, dt },
             rec: RecoveryCoef::new(&p.recovery, dt),
             lambda,
+            // `|ω| ≥ lever_min_rate` as `|ω|² ≥ lever_min_rate²` (no square root per sample).
+            lever_min_rate2: {
+                let r = b.lever_min_rate;
+                if r > T::zero() {
+                    r * r
+                } else if r <= T::zero() {
+                    T::zero()
+                } else {
+                    r // NaN: no rate qualifies, as before
+                }
+            },
         }
     }
 }
@@ -345,7 +357,7 @@ fn step<T: Real>(
         st.prev_gyr = None;
     } else {
         if let Some(pg) = st.prev_gyr {
-            if g.norm() >= p.bridge.lever_min_rate {
+            if g.norm_squared() >= c.lever_min_rate2 {
                 if let Some(y) = gravity_free(up()) {
                     // Rate derivative from the previous unclipped sample.
                     let wd = Some((g - pg) / dt).filter(finite3).unwrap_or_else(Vector3::zeros);
@@ -370,7 +382,7 @@ fn step<T: Real>(
         &RecoveryIn {
             acc_norm: acc_ok.then(|| s.acc.norm()),
             acc_clipped: acc_any,
-            rate: out.gyr.norm(),
+            rate2: out.gyr.norm_squared(),
             bridged,
             gyro_clipped: any,
         },
