@@ -56,6 +56,8 @@ pub fn set(p: &mut AdaptiveParams<f64>, key: &str, val: &str) {
         "offline_saturation_stage" => p.offline_saturation_stage = b(),
         "bridge_gyro" => p.bridge_gyro = b(),
         "recovery_tau_acc_min" => p.recovery_tau_acc_min = f(),
+        "recovery_tau_mag_min" => p.recovery_tau_mag_min = f(),
+        "recovery_mag_restart" => p.recovery_mag_restart = f(),
         "sat_gyro_range_dps" => p.saturation.gyro.full_scale = Some(f() * deg),
         "sat_acc_range_g" => p.saturation.acc.full_scale = Some(f() * 9.81),
         "sat_gyro_steepness" => p.saturation.gyro.steepness = f(),

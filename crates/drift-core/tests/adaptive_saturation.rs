@@ -104,3 +104,62 @@ fn without_clipping_the_stage_changes_nothing() {
         assert!(with.iter().zip(&without).all(|(a, b)| a.to_bits() == b.to_bits()));
     }
 }
+
+/// The same swing about the vertical axis, with a magnetometer (field 20 µT north, 40 µT
+/// down, ENU), after 13 s at rest (the filter's fast magnetometer start is over). The clip
+/// loses heading, which the accelerometer cannot see; returns the heading error (°) after
+/// each sample.
+fn run_yaw<T: Real>(p: AdaptiveParams<T>, peak: f64, rail: f64) -> Vec<f64> {
+    const BEFORE: f64 = 13.0;
+    let field = Vector3::new(0.0, 20.0, -40.0);
+    let mut f = Adaptive::new(p, Init::Fqa);
+    let n = ((BEFORE + SWING + REST_AFTER) / DT).round() as usize;
+    let mut yaw: f64 = 0.0;
+    (0..n)
+        .map(|i| {
+            let t = i as f64 * DT - BEFORE;
+            let w = if (0.0..SWING).contains(&t) { peak * (core::f64::consts::PI * t / SWING).sin() } else { 0.0 };
+            yaw += w * DT;
+            let q = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw);
+            let m = q.inverse_transform_vector(&field);
+            let l = T::lit;
+            f.update(
+                &Sample::marg(
+                    [l(0.0), l(0.0), l(w.clamp(-rail, rail))],
+                    [l(0.0), l(0.0), l(G)],
+                    [l(m.x), l(m.y), l(m.z)],
+                ),
+                l(DT),
+            );
+            let [a, b, c, d] = f.wxyz().map(|v| v.to_f64());
+            let est = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(a, b, c, d));
+            est.angle_to(&q).to_degrees()
+        })
+        .collect()
+}
+
+#[test]
+fn the_heading_a_clip_lost_comes_back_from_the_magnetometer() {
+    let start = ((13.0 + SWING) / DT).round() as usize;
+    let at = |t: f64| start + (t / DT).round() as usize;
+    let with = run_yaw::<f64>(AdaptiveParams::default(), 12.0, 5.0);
+    let with32 = run_yaw::<f32>(AdaptiveParams::default(), 12.0, 5.0);
+    let no_restart = AdaptiveParams { recovery_mag_restart: f64::INFINITY, ..AdaptiveParams::default() };
+    let gains = run_yaw(no_restart, 12.0, 5.0);
+    let slow = run_yaw(AdaptiveParams { recovery_tau_mag_min: f64::INFINITY, ..no_restart }, 12.0, 5.0);
+    let clean = run_yaw::<f64>(AdaptiveParams::default(), 12.0, f64::INFINITY);
+    // Without clipping the swing costs nothing; clipped, the heading is ~93° off at the end
+    // of the swing without the restart.
+    assert!(clean[at(0.0)] < 1.0 && clean[at(2.0)] < 1.0, "unclipped: {:.2}°", clean[at(2.0)]);
+    assert!(gains[at(0.0)] > 60.0 && slow[at(0.0)] > 60.0, "{:.1}° / {:.1}°", gains[at(0.0)], slow[at(0.0)]);
+    // With the heading's own 12 s time constant most of it is still missing 2 s later; the
+    // shortened time constants of the recovery (`tau_mag / 2^k`) bring part of it back
+    // while the clip's uncertainty lasts.
+    assert!(slow[at(2.0)] > 70.0, "no heading recovery: {:.1}° 2 s after", slow[at(2.0)]);
+    assert!(gains[at(2.0)] < slow[at(2.0)] - 20.0, "{:.1}° vs {:.1}°", gains[at(2.0)], slow[at(2.0)]);
+    // The clip's angle (~1.6 rad) is far above `recovery_mag_restart`: the heading restarts
+    // from the field at the first quasi-static sample (the swing's tail) and is back when
+    // the swing ends. f32 the same.
+    assert!(with[at(0.0)] < 1.0 && with[at(REST_AFTER - 0.1)] < 1.0, "restart: {:.2}°", with[at(0.0)]);
+    assert!(with32[at(0.0)] < 1.0 && with32[at(REST_AFTER - 0.1)] < 1.0, "f32: {:.2}°", with32[at(0.0)]);
+}

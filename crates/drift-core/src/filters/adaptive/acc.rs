@@ -17,6 +17,11 @@ pub(super) struct Recovery {
     pub level: usize,
     /// The sample is quasi-static: the first one of a recovery re-seeds the low-pass filter.
     pub quasi_static: bool,
+    /// The first quasi-static sample of this recovery (the re-seed).
+    pub first: bool,
+    /// This first sample also restarts the heading (the uncertainty is at least
+    /// `recovery_mag_restart`).
+    pub restart_heading: bool,
 }
 
 /// Updates `q_acc` (and the offset in motion) from a usable accelerometer sample `acc`;
@@ -63,7 +68,7 @@ pub(super) fn update<T: Real>(
         st.acc_init.1 += dt;
         st.acc_init.0
     });
-    let reseed = matches!(rec, Some(r) if r.quasi_static && !st.rec_seeded);
+    let reseed = matches!(rec, Some(r) if r.first);
     if reseed {
         // The pre-clip gravity direction in the q_gyr frame is wrong by the bridging
         // error: start the filter again from this quasi-static sample (docs/sport.md).

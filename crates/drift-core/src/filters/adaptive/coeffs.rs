@@ -35,6 +35,8 @@ pub(crate) struct Coeffs<T: Real> {
     /// Inclination low-pass gains while recovering from a bridged clip: `tau_acc / 2^k`
     /// for k = 1..=4, not below `recovery_tau_acc_min`.
     pub k_rec: [LpCoef<T>; RECOVERY_LEVELS],
+    /// Heading gains while recovering: `tau_mag / 2^k`, not below `recovery_tau_mag_min`.
+    pub k_mag_rec: [T; RECOVERY_LEVELS],
 }
 
 /// Halvings of the inclination time constant while recovering.
@@ -113,6 +115,18 @@ impl<T: Real> Coeffs<T> {
             k_rec: [2.0, 4.0, 8.0, 16.0].map(|f| {
                 let floor = if p.recovery_tau_acc_min.finite() { p.recovery_tau_acc_min } else { T::zero() };
                 LpCoef::new((p.tau_acc / T::lit(f)).max(floor), z, dt)
+            }),
+            k_mag_rec: [2.0, 4.0, 8.0, 16.0].map(|f| {
+                // A +inf floor gives tau = inf, gain 0: no heading recovery. A NaN or
+                // negative floor is no floor.
+                let floor = p.recovery_tau_mag_min;
+                let floor = if floor.finite() || floor > T::zero() { floor.max(T::zero()) } else { T::zero() };
+                let tau = (p.tau_mag / T::lit(f)).max(floor);
+                if tau.finite() && tau > T::zero() {
+                    gain_from_tau(tau, dt)
+                } else {
+                    T::zero()
+                }
             }),
         }
     }

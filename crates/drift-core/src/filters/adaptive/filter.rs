@@ -230,7 +230,10 @@ impl<T: Real> Adaptive<T> {
             let b = self.sat_coef.step(&p.saturation, &mut st.sat, s, dt, move || Some(up_in_sensor(&q)));
             acc_trusted = !(p.skip_clipped_acc && b.acc_untrusted);
             if b.recovering {
-                rec = Some(acc::Recovery { level: recovery_level(b.uncertainty, p), quasi_static: b.quasi_static });
+                let first = b.quasi_static && !st.rec_seeded;
+                let restart_heading = first && b.uncertainty >= p.recovery_mag_restart;
+                let level = recovery_level(b.uncertainty, p);
+                rec = Some(acc::Recovery { level, quasi_static: b.quasi_static, first, restart_heading });
             } else {
                 st.rec_seeded = false;
             }
@@ -257,7 +260,7 @@ impl<T: Real> Adaptive<T> {
         if let (true, Step::ImuOnly, Some(m)) = (v.mag, step, s.mag) {
             // 3. Magnetometer: heading, with disturbance rejection.
             step = Step::Full;
-            q6 = mag::update(p, c, st, &m, &g, q6, dt);
+            q6 = mag::update(p, c, st, &m, &g, q6, rec, dt);
         }
         // q_acc is renormalised where it changes; q6 = q_acc ⊗ q_gyr is formed once.
         st.q = mul_z(&st.q_delta, &st.q_acc_gyr(q6));

@@ -2,6 +2,7 @@
 //! with magnetic disturbance rejection (VQF 2023 §3.4), or, with `separate_heading` off, a
 //! full 3D correction towards the reference field direction.
 
+use super::acc::Recovery;
 use super::coeffs::Coeffs;
 use super::gyro::Gyro;
 use super::params::AdaptiveParams;
@@ -12,9 +13,11 @@ use nalgebra::{UnitQuaternion, Vector3};
 
 /// Updates the heading (`delta`, `q_delta`) from the field `m` (uT, sensor frame); `g` is
 /// what the gyroscope step found and `q6` the `q_acc ⊗ q_gyr` the accelerometer step
-/// formed, if any. Returns `q_acc ⊗ q_gyr` when still valid (`None` after a 3D correction
-/// changed `q_acc`).
+/// formed, if any; `rec` the recovery schedule while the saturation stage reports one
+/// (shorter time constants, a restart after a large clip, no offset learned). Returns
+/// `q_acc ⊗ q_gyr` when still valid (`None` after a 3D correction changed `q_acc`).
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 pub(super) fn update<T: Real>(
     p: &AdaptiveParams<T>,
     c: &Coeffs<T>,
@@ -22,6 +25,7 @@ pub(super) fn update<T: Real>(
     m: &Vector3<T>,
     g: &Gyro<T>,
     q6: Option<UnitQuaternion<T>>,
+    rec: Option<Recovery>,
     dt: T,
 ) -> Option<UnitQuaternion<T>> {
     let q6m = st.q_acc_gyr(q6);
@@ -44,6 +48,16 @@ pub(super) fn update<T: Real>(
     let factor = if p.mag_rejection { st.mag.update(norm, dip, g.w.norm(), &c.mag, dt) } else { T::one() };
     st.mag_factor = factor;
     let mut k = c.k_mag * factor;
+    if let Some(r) = rec.filter(|r| r.quasi_static) {
+        // Recovery from a clip: the heading the clip lost comes back from the field, as
+        // the inclination from the accelerometer (`recovery_tau_mag_min`).
+        k = k.max(c.k_mag_rec[r.level.min(c.k_mag_rec.len() - 1)] * factor);
+        if r.restart_heading {
+            // A large clip: the heading is as unknown as at the start; average the field's
+            // heading again (`recovery_mag_restart`).
+            st.mag_init_k = T::one();
+        }
+    }
     if st.mag_init_k > T::zero() {
         // Fast start (VQF `updateMag`): the gain is at least 1/N in the N-th step, so the
         // first tau_mag seconds average the field's heading instead of trusting the first
@@ -66,7 +80,8 @@ pub(super) fn update<T: Real>(
         let sum = st.delta + d;
         st.delta = wrap(sum);
         st.q_delta = rot_z_step(&st.q_delta, d, st.delta != sum);
-        if p.mag_bias && p.motion_bias && k > T::zero() {
+        // Corrections of a recovery or of a (re)start are orientation error, not offset.
+        if p.mag_bias && p.motion_bias && k > T::zero() && rec.is_none() && st.mag_init_k == T::zero() {
             heading_bias(p, c, st, &q6m, d, k, g.at_rest);
         }
         return Some(q6m);

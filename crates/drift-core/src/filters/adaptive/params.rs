@@ -183,6 +183,23 @@ pub struct AdaptiveParams<T: Real> {
     /// 11° with `bridge_gyro`; 1.5 gives 21.9° against 21.2° on the suite). 0 = down to
     /// `tau_acc / 16`.
     pub recovery_tau_acc_min: T,
+    /// Shortest heading time constant while recovering from a clip, s: at the quasi-static
+    /// samples of a recovery the heading correction's time constant becomes
+    /// `tau_mag / 2^k` (the same `k`), not below this, so the magnetometer restores the
+    /// heading the clip lost as the accelerometer restores the inclination (the offset is
+    /// not learned from those corrections). Default 0.5 (with the default `tau_mag` of
+    /// 12 s the shortest is then `tau_mag / 16` = 0.75 s). Clipped BROAD trials of the
+    /// sport suite (docs/sport.md), with the default `recovery_mag_restart`: 12.10° with
+    /// none, 11.54° with 1 s, 11.39° with 0.5 s or 0.25 s. Infinite = no heading recovery.
+    pub recovery_tau_mag_min: T,
+    /// Uncertainty of the clipped angle, rad, from which the first quasi-static sample of
+    /// a recovery also restarts the heading as at the start (the fast start of VQF
+    /// `updateMag`: gain 1, 1/2, 1/3, … for `tau_mag`, averaging the field's heading, the
+    /// offset not learned from those corrections). Default 0.15 (≈ 8.6°, three times the
+    /// stage's recovery threshold). Sport suite 19.73° → 18.58° (clipped BROAD 12.37° →
+    /// 11.39°, simulated sport 25.34° → 24.05°); from every recovery (0) 20.04°, from
+    /// 0.35 rad 18.65°, from 0.75 rad 19.16°. Infinite = never.
+    pub recovery_mag_restart: T,
     /// Integrate the stage's bridged rate (its estimate of the clipped excess) instead of
     /// the measured one. Default `false`: measured on the sport suite (docs/sport.md),
     /// bridging wins where a clip is one bump over the rail (throw at ±2000 °/s: 21.8 →
@@ -248,6 +265,8 @@ impl<T: Real> Default for AdaptiveParams<T> {
             saturation_stage: true,
             saturation: SaturationParams::default(),
             recovery_tau_acc_min: T::lit(0.6),
+            recovery_tau_mag_min: T::lit(0.5),
+            recovery_mag_restart: T::lit(0.15),
             bridge_gyro: false,
             skip_clipped_acc: false,
             offline_saturation_stage: false,
