@@ -80,8 +80,8 @@ pub(super) fn update<T: Real>(
         let sum = st.delta + d;
         st.delta = wrap(sum);
         st.q_delta = rot_z_step(&st.q_delta, d, st.delta != sum);
-        // Corrections of a recovery or of a (re)start are orientation error, not offset.
-        if p.mag_bias && p.motion_bias && k > T::zero() && rec.is_none() && st.mag_init_k == T::zero() {
+        // Corrections of a recovery are orientation error, not offset.
+        if p.mag_bias && p.motion_bias && k > T::zero() && rec.is_none() {
             heading_bias(p, c, st, &q6m, d, k, g.at_rest);
         }
         return Some(q6m);

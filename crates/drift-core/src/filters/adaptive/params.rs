@@ -194,10 +194,10 @@ pub struct AdaptiveParams<T: Real> {
     pub recovery_tau_mag_min: T,
     /// Uncertainty of the clipped angle, rad, from which the first quasi-static sample of
     /// a recovery also restarts the heading as at the start (the fast start of VQF
-    /// `updateMag`: gain 1, 1/2, 1/3, … for `tau_mag`, averaging the field's heading, the
-    /// offset not learned from those corrections). Default 0.15 (≈ 8.6°, three times the
+    /// `updateMag`: gain 1, 1/2, 1/3, … for `tau_mag`, averaging the field's heading; the
+    /// offset is not learned while the recovery lasts). Default 0.15 (≈ 8.6°, three times the
     /// stage's recovery threshold). Sport suite 19.73° → 18.58° (clipped BROAD 12.37° →
-    /// 11.39°, simulated sport 25.34° → 24.05°); from every recovery (0) 20.04°, from
+    /// 11.39°, simulated sport 25.34° → 24.06°); from every recovery (0) 20.04°, from
     /// 0.35 rad 18.65°, from 0.75 rad 19.16°. Infinite = never.
     pub recovery_mag_restart: T,
     /// Integrate the stage's bridged rate (its estimate of the clipped excess) instead of
