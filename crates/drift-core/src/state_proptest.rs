@@ -243,6 +243,7 @@ impl Pool {
             coeff_dt: self.t(),
             sat: self.saturation(),
             rec_seeded: self.b(),
+            acc_clip_frac: self.t(),
             diag: self.diag(),
         }
     }

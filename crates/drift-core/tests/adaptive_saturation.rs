@@ -163,3 +163,52 @@ fn the_heading_a_clip_lost_comes_back_from_the_magnetometer() {
     assert!(with[at(0.0)] < 1.0 && with[at(REST_AFTER - 0.1)] < 1.0, "restart: {:.2}°", with[at(0.0)]);
     assert!(with32[at(0.0)] < 1.0 && with32[at(REST_AFTER - 0.1)] < 1.0, "f32: {:.2}°", with32[at(0.0)]);
 }
+
+/// A sensor that does not turn (true orientation the identity, gyroscope exactly zero)
+/// but is shaken along x: every `period` s a push of `push` m/s² for `width` s, balanced by
+/// a constant pull for the rest of the period (the linear acceleration averages to zero,
+/// so the specific force averages to gravity); the accelerometer clips at 20 m/s². Returns
+/// the inclination error (°) after each sample.
+fn run_shaken(p: AdaptiveParams<f64>, period: f64, width: f64, push: f64) -> Vec<f64> {
+    let pull = -push * width / (period - width);
+    let mut f = Adaptive::new(p, Init::Fqa);
+    let n = (25.0 / DT).round() as usize;
+    (0..n)
+        .map(|i| {
+            let t = i as f64 * DT;
+            let ax = if t < 5.0 {
+                0.0
+            } else if (t - 5.0) % period < width {
+                push
+            } else {
+                pull
+            };
+            let acc = [ax.clamp(-20.0, 20.0), 0.0, G];
+            f.update(&Sample::imu([0.0; 3], acc), DT);
+            let [a, b, c, d] = f.wxyz();
+            let est = UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(a, b, c, d));
+            est.inverse_transform_vector(&Vector3::z()).angle(&Vector3::z()).to_degrees()
+        })
+        .collect()
+}
+
+#[test]
+fn densely_clipped_accelerometer_samples_do_not_tilt_the_estimate() {
+    let known = |skip: bool| {
+        let mut p = AdaptiveParams { skip_clipped_acc: skip, ..AdaptiveParams::default() };
+        p.saturation.acc.full_scale = Some(20.0);
+        p
+    };
+    // 30 % of the samples clipped: each push loses 20 m/s² × 0.15 s, the mean specific
+    // force tilts by atan(6 / 9.81) = 31°.
+    let with = run_shaken(known(true), 0.5, 0.15, 40.0);
+    let without = run_shaken(known(false), 0.5, 0.15, 40.0);
+    let last = with.len() - 1;
+    assert!(without[last] > 15.0, "without the hold: {:.1}°", without[last]);
+    assert!(with[last] < 2.0, "with the hold: {:.2}°", with[last]);
+    // One short clipped push every 2 s (1 % of the samples): the accelerometer stays in,
+    // bit for bit.
+    let sparse = run_shaken(known(true), 2.0, 0.02, 40.0);
+    let sparse_without = run_shaken(known(false), 2.0, 0.02, 40.0);
+    assert!(sparse.iter().zip(&sparse_without).all(|(a, b)| a.to_bits() == b.to_bits()));
+}

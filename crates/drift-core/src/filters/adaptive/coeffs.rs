@@ -37,6 +37,8 @@ pub(crate) struct Coeffs<T: Real> {
     pub k_rec: [LpCoef<T>; RECOVERY_LEVELS],
     /// Heading gains while recovering: `tau_mag / 2^k`, not below `recovery_tau_mag_min`.
     pub k_mag_rec: [T; RECOVERY_LEVELS],
+    /// Gain of the clipped-sample fraction's average (`clip_density_tau`).
+    pub k_clip_frac: T,
 }
 
 /// Halvings of the inclination time constant while recovering.
@@ -83,6 +85,7 @@ impl<T: Real> Coeffs<T> {
         Self {
             k_acc,
             k_mag: gain_from_tau(p.tau_mag, dt),
+            k_clip_frac: gain_from_tau(p.clip_density_tau, dt),
             hard_iron_inv_tau: {
                 let k = T::one() / p.mag_hard_iron_tau;
                 if k.finite() && k > T::zero() {

@@ -174,7 +174,8 @@ pub struct AdaptiveParams<T: Real> {
     pub saturation_stage: bool,
     /// The stage's parameters. Full scales, when known: `saturation.gyro.full_scale`
     /// (rad/s) and `saturation.acc.full_scale` (m/s^2); `None` (default) = the rails are
-    /// learned from the data. Default [`SaturationParams::default`].
+    /// learned from the data. Default [`SaturationParams::default`] with
+    /// `recovery.hold_t` = 0.5 s (see `skip_clipped_acc`).
     pub saturation: SaturationParams<T>,
     /// Shortest inclination time constant while recovering from a clip, s: the time
     /// constant becomes `tau_acc / 2^k` with `2^k ≤ 1 + σ/σ₀` (σ₀ the stage's recovery
@@ -206,12 +207,28 @@ pub struct AdaptiveParams<T: Real> {
     /// 3.5°) and loses where clipped back-and-forth motion cancels (BROAD at 300/500 °/s,
     /// suite mean 24.6° against 21.2° without).
     pub bridge_gyro: bool,
-    /// Hold the accelerometer samples the stage marks untrusted (a clipped axis, and
-    /// `saturation.recovery.hold_t` after one) out of the inclination correction. Default
-    /// `false`: measured, dropping the heel strikes of a simulated sprint at ±16 g biases
-    /// the inclination average (6.4° → 63.9°; the clipped sample keeps most of its
-    /// impulse, docs/sport.md).
+    /// Hold the accelerometer out of the inclination correction while its clipped samples
+    /// are dense (at least `skip_clipped_acc_density` of the recent samples have a
+    /// clipped axis) and the stage is not recovering from a gyroscope clip: a clipped
+    /// sample has lost part of the specific force, and where many clip the samples no
+    /// longer average to gravity (the simulated sprint's foot clips 30 % of its samples at
+    /// ±16 g; their mean in the earth frame tilts by 50°); the bias-corrected gyroscope
+    /// carries the inclination meanwhile. Default `true`. Sport suite 18.58° → 17.15°
+    /// (the foot's sprint at ±2000 °/s 58.7° → 5.8°); no other suite clips so densely
+    /// (docs/sport.md). Holding out only the clipped samples biases the average the other
+    /// way (6.4° → 63.9° on the shank's sprint).
     pub skip_clipped_acc: bool,
+    /// Hold it out also while recovering from a gyroscope clip. Default `false`: then the
+    /// accelerometer is the only source of the inclination.
+    pub skip_clipped_acc_recovering: bool,
+    /// Fraction of recent accelerometer samples with a clipped axis from which
+    /// `skip_clipped_acc` holds the accelerometer out, 0-1. Default 0.2 (sport suite
+    /// 17.15°; 0.1 17.22°, 0.05 17.29°; the isolated clips of a throw or a landing stay
+    /// below 0.05, the foot's sprint reaches 0.4).
+    pub skip_clipped_acc_density: T,
+    /// Time constant of that fraction (an exponential average), s. Default 1.0 (0.5 s
+    /// 17.22°, 2 s 17.25° at a density of 0.1).
+    pub clip_density_tau: T,
     /// Run the stage in the offline forward and backward passes too
     /// ([`super::estimate_offline`]; its first, online pass always runs it). Default `false`:
     /// measured, the recovery gain of one pass misleads the variance-weighted blend (sport
@@ -268,7 +285,10 @@ impl<T: Real> Default for AdaptiveParams<T> {
             recovery_tau_mag_min: T::lit(0.5),
             recovery_mag_restart: T::lit(0.15),
             bridge_gyro: false,
-            skip_clipped_acc: false,
+            skip_clipped_acc: true,
+            skip_clipped_acc_recovering: false,
+            skip_clipped_acc_density: T::lit(0.2),
+            clip_density_tau: T::lit(1.0),
             offline_saturation_stage: false,
         }
     }

@@ -70,6 +70,9 @@ pub struct AdaptiveState<T: Real> {
     /// While recovering from a bridged clip: the accelerometer low-pass filter has been
     /// re-seeded at a quasi-static sample (cleared when the recovery ends).
     pub(crate) rec_seeded: bool,
+    /// Fraction of recent accelerometer samples with a clipped axis (exponential average
+    /// over `clip_density_tau`; `skip_clipped_acc`).
+    pub(crate) acc_clip_frac: T,
     /// Step counters.
     pub(crate) diag: Diagnostics,
 }
@@ -128,6 +131,7 @@ rollback!(
     acc_rejected: u32,
     coeff_dt: T,
     rec_seeded: bool,
+    acc_clip_frac: T,
 );
 
 impl<T: Real> AdaptiveState<T> {
@@ -159,6 +163,7 @@ impl<T: Real> AdaptiveState<T> {
             coeff_dt: T::zero(),
             sat: SaturationState::default(),
             rec_seeded: false,
+            acc_clip_frac: T::zero(),
             diag: Diagnostics::default(),
         }
     }
@@ -194,6 +199,7 @@ impl<T: Real> AdaptiveState<T> {
                 && self.mag.is_finite()
                 && self.mag_cal.is_finite()
                 && self.window.is_valid()
+                && self.acc_clip_frac.finite()
                 && self.coeff_dt.finite()
                 && self.coeff_dt >= T::zero(),
         )?;
