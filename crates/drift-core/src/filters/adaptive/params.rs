@@ -230,9 +230,12 @@ pub struct AdaptiveParams<T: Real> {
     /// 17.22°, 2 s 17.25° at a density of 0.1).
     pub clip_density_tau: T,
     /// Run the stage in the offline forward and backward passes too
-    /// ([`super::estimate_offline`]; its first, online pass always runs it). Default `false`:
-    /// measured, the recovery gain of one pass misleads the variance-weighted blend (sport
-    /// suite 20.34° → 25.36°, docs/sport.md).
+    /// ([`super::estimate_offline`]; its first, online pass always runs it). Default `true`
+    /// since 2026-12-25: with the heading recovery and the dense-clip hold the passes gain
+    /// from it (sport suite 20.64° → 17.54°, clipped BROAD 12.93° → 10.48°, simulated sport
+    /// 26.51° → 22.92°; BROAD, sim, rates and categories unchanged, docs/sport.md). Before
+    /// those the recovery gain of one pass misled the variance-weighted blend (20.34° →
+    /// 25.36°).
     pub offline_saturation_stage: bool,
 }
 
@@ -289,7 +292,7 @@ impl<T: Real> Default for AdaptiveParams<T> {
             skip_clipped_acc_recovering: false,
             skip_clipped_acc_density: T::lit(0.2),
             clip_density_tau: T::lit(1.0),
-            offline_saturation_stage: false,
+            offline_saturation_stage: true,
         }
     }
 }
