@@ -77,6 +77,8 @@ pub fn set(p: &mut AdaptiveParams<f64>, key: &str, val: &str) {
         "sat_tau_quasi_static" => p.saturation.recovery.tau_quasi_static = f(),
         "sat_tau_motion" => p.saturation.recovery.tau_motion = f(),
         "sat_hold_t" => p.saturation.recovery.hold_t = f(),
+        "sat_qs_rate" => p.saturation.recovery.qs_rate = f(),
+        "sat_qs_acc" => p.saturation.recovery.qs_acc = f(),
         _ => panic!("unknown parameter {key}"),
     }
 }

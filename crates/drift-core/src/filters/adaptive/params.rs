@@ -2,7 +2,7 @@
 
 use crate::motion::{ClassifierParams, OnlineParams};
 use crate::rest::RestParams;
-use crate::saturation::SaturationParams;
+use crate::saturation::{RecoveryParams, SaturationParams};
 use crate::Real;
 
 const DEG: f64 = core::f64::consts::PI / 180.0;
@@ -174,8 +174,10 @@ pub struct AdaptiveParams<T: Real> {
     pub saturation_stage: bool,
     /// The stage's parameters. Full scales, when known: `saturation.gyro.full_scale`
     /// (rad/s) and `saturation.acc.full_scale` (m/s^2); `None` (default) = the rails are
-    /// learned from the data. Default [`SaturationParams::default`] with
-    /// `recovery.hold_t` = 0.5 s (see `skip_clipped_acc`).
+    /// learned from the data. Default [`SaturationParams::default`] with stricter
+    /// quasi-static moments for the recovery: `recovery.qs_rate` = 0.2 rad/s and
+    /// `recovery.qs_acc` = 0.2 m/s^2 (the stage's own 0.5 and 0.5 let the re-seed take the
+    /// inclination from a moment still in motion; docs/sport.md).
     pub saturation: SaturationParams<T>,
     /// Shortest inclination time constant while recovering from a clip, s: the time
     /// constant becomes `tau_acc / 2^k` with `2^k ≤ 1 + σ/σ₀` (σ₀ the stage's recovery
@@ -213,7 +215,8 @@ pub struct AdaptiveParams<T: Real> {
     /// sample has lost part of the specific force, and where many clip the samples no
     /// longer average to gravity (the simulated sprint's foot clips 30 % of its samples at
     /// ±16 g; their mean in the earth frame tilts by 50°); the bias-corrected gyroscope
-    /// carries the inclination meanwhile. Default `true`. Sport suite 18.58° → 17.15°
+    /// carries the inclination meanwhile. Default `true`. Sport suite 18.58° → 17.15° (with
+    /// the stage's own quasi-static test)
     /// (the foot's sprint at ±2000 °/s 58.7° → 5.8°); no other suite clips so densely
     /// (docs/sport.md). Holding out only the clipped samples biases the average the other
     /// way (6.4° → 63.9° on the shank's sprint).
@@ -283,7 +286,10 @@ impl<T: Real> Default for AdaptiveParams<T> {
             classifier: ClassifierParams::default(),
             window: OnlineParams::default(),
             saturation_stage: true,
-            saturation: SaturationParams::default(),
+            saturation: SaturationParams {
+                recovery: RecoveryParams { qs_rate: T::lit(0.2), qs_acc: T::lit(0.2), ..RecoveryParams::default() },
+                ..SaturationParams::default()
+            },
             recovery_tau_acc_min: T::lit(0.6),
             recovery_tau_mag_min: T::lit(0.5),
             recovery_mag_restart: T::lit(0.15),
