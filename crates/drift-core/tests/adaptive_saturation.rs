@@ -71,8 +71,8 @@ fn a_clipped_swing_is_recovered_from_the_accelerometer_within_a_second() {
     assert_eq!(d.acc.samples, 0, "{d:?}");
     // Without the stage the clip leaves the inclination 90° off, and one second later the
     // 3.5 s low-pass is still on its way. With it the first quasi-static samples (the tail
-    // of the swing, below 0.2 rad/s in this filter) re-seed the accelerometer filter: the inclination is
-    // back when the swing ends.
+    // of the swing, below 0.2 rad/s in this filter) re-seed the accelerometer filter: the
+    // inclination is back when the swing ends.
     let (end, i) = (index_after_swing(0.0), index_after_swing(1.0));
     assert!(without[end] > 60.0 && without[i] > 20.0, "without the stage: {:.2}°, {:.2}°", without[end], without[i]);
     assert!(with[end] < 2.0 && with[i] < 2.0, "with the stage: {:.2}°, {:.2}°", with[end], with[i]);

@@ -232,10 +232,12 @@ impl<T: Real> Adaptive<T> {
             // specific force and no longer average to gravity: while the gyroscope is
             // trusted it carries the inclination alone (`skip_clipped_acc`); while
             // recovering from a gyroscope clip the accelerometer is the only source.
-            let clipped = if b.acc_clipped.iter().any(|&x| x) { T::one() } else { T::zero() };
-            st.acc_clip_frac += (clipped - st.acc_clip_frac) * c.k_clip_frac;
-            let dense = st.acc_clip_frac >= p.skip_clipped_acc_density;
-            acc_trusted = !(p.skip_clipped_acc && dense && (p.skip_clipped_acc_recovering || !b.recovering));
+            if p.skip_clipped_acc {
+                let clipped = if b.acc_clipped.iter().any(|&x| x) { T::one() } else { T::zero() };
+                st.acc_clip_frac += (clipped - st.acc_clip_frac) * c.k_clip_frac;
+                let dense = st.acc_clip_frac >= p.skip_clipped_acc_density;
+                acc_trusted = !(dense && (p.skip_clipped_acc_recovering || !b.recovering));
+            }
             if b.recovering {
                 let first = b.quasi_static && !st.rec_seeded;
                 let restart_heading = first && b.uncertainty >= p.recovery_mag_restart;

@@ -215,10 +215,9 @@ pub struct AdaptiveParams<T: Real> {
     /// sample has lost part of the specific force, and where many clip the samples no
     /// longer average to gravity (the simulated sprint's foot clips 30 % of its samples at
     /// ±16 g; their mean in the earth frame tilts by 50°); the bias-corrected gyroscope
-    /// carries the inclination meanwhile. Default `true`. Sport suite 18.58° → 17.15° (with
-    /// the stage's own quasi-static test)
-    /// (the foot's sprint at ±2000 °/s 58.7° → 5.8°); no other suite clips so densely
-    /// (docs/sport.md). Holding out only the clipped samples biases the average the other
+    /// carries the inclination meanwhile. Default `true`. Sport suite 18.58° → 17.15°,
+    /// measured with the stage's own quasi-static test (the foot's sprint at ±2000 °/s
+    /// 58.7° → 5.8°); no other suite clips so densely (docs/sport.md). Holding out only the clipped samples biases the average the other
     /// way (6.4° → 63.9° on the shank's sprint).
     pub skip_clipped_acc: bool,
     /// Hold it out also while recovering from a gyroscope clip. Default `false`: then the
