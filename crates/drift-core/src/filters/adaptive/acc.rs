@@ -15,7 +15,7 @@ use nalgebra::{UnitQuaternion, Vector3};
 pub(super) struct Recovery {
     /// Index into `Coeffs::k_rec` (the shortened inclination time constant).
     pub level: usize,
-    /// The sample is quasi-static: the first one of a recovery re-seeds the low-pass filter.
+    /// The sample is quasi-static (the heading's recovery gains apply there).
     pub quasi_static: bool,
     /// The first quasi-static sample of this recovery (the re-seed).
     pub first: bool,

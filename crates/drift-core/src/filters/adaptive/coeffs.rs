@@ -44,6 +44,9 @@ pub(crate) struct Coeffs<T: Real> {
 /// Halvings of the inclination time constant while recovering.
 pub(crate) const RECOVERY_LEVELS: usize = 4;
 
+/// The divisors of those halvings, `2^k` for k = 1..=4 (inclination and heading alike).
+const RECOVERY_DIVISORS: [f64; RECOVERY_LEVELS] = [2.0, 4.0, 8.0, 16.0];
+
 /// The offset's standard deviation grows from 0 to this in `bias_forgetting_t` (VQF's
 /// definition of `biasForgettingTime`), rad/s: 0.1 °/s.
 const BIAS_DRIFT_SIGMA: f64 = 0.1 * core::f64::consts::PI / 180.0;
@@ -115,15 +118,14 @@ impl<T: Real> Coeffs<T> {
             bias_w_motion_6d: meas_var(p.bias_sigma_motion_6d, v, true),
             bias_w_mag: meas_var(p.bias_sigma_mag, v, true),
             inv_dt: T::one() / dt,
-            k_rec: [2.0, 4.0, 8.0, 16.0].map(|f| {
+            k_rec: RECOVERY_DIVISORS.map(|f| {
                 let floor = if p.recovery_tau_acc_min.finite() { p.recovery_tau_acc_min } else { T::zero() };
                 LpCoef::new((p.tau_acc / T::lit(f)).max(floor), z, dt)
             }),
-            k_mag_rec: [2.0, 4.0, 8.0, 16.0].map(|f| {
+            k_mag_rec: RECOVERY_DIVISORS.map(|f| {
                 // A +inf floor gives tau = inf, gain 0: no heading recovery. A NaN or
-                // negative floor is no floor.
-                let floor = p.recovery_tau_mag_min;
-                let floor = if floor.finite() || floor > T::zero() { floor.max(T::zero()) } else { T::zero() };
+                // non-positive floor is no floor.
+                let floor = if p.recovery_tau_mag_min > T::zero() { p.recovery_tau_mag_min } else { T::zero() };
                 let tau = (p.tau_mag / T::lit(f)).max(floor);
                 if tau.finite() && tau > T::zero() {
                     gain_from_tau(tau, dt)
