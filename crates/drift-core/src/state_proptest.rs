@@ -244,6 +244,9 @@ impl Pool {
             sat: self.saturation(),
             rec_seeded: self.b(),
             acc_clip_frac: self.t(),
+            check: if self.b() { Some(self.q()) } else { None },
+            prefer_bridged: self.b(),
+            bridge_switches: self.u(),
             diag: self.diag(),
         }
     }

@@ -212,3 +212,78 @@ fn densely_clipped_accelerometer_samples_do_not_tilt_the_estimate() {
     let sparse_without = run_shaken(known(false), 2.0, 0.02, 40.0);
     assert!(sparse.iter().zip(&sparse_without).all(|(a, b)| a.to_bits() == b.to_bits()));
 }
+
+/// The true orientation of a sample and whether the sensor turns.
+type Truth = (UnitQuaternion<f64>, bool);
+
+/// Six yaw swings (the half sine of `run_yaw`), each clipped at 5 rad/s and followed by 2 s
+/// at rest, with a magnetometer, after 3 s at rest; no gyroscope offset. The samples and,
+/// per sample, the true orientation and whether it turns.
+fn swings() -> (Vec<Sample<f64>>, Vec<Truth>) {
+    const REST_BETWEEN: f64 = 2.0;
+    let field = Vector3::new(0.0, 20.0, -40.0);
+    let (mut s, mut truth) = (Vec::new(), Vec::new());
+    let mut yaw: f64 = 0.0;
+    let n = ((3.0 + 6.0 * (SWING + REST_BETWEEN)) / DT).round() as usize;
+    for i in 0..n {
+        let t = i as f64 * DT - 3.0;
+        let local = t.rem_euclid(SWING + REST_BETWEEN);
+        let w = if t >= 0.0 && local < SWING { 12.0 * (core::f64::consts::PI * local / SWING).sin() } else { 0.0 };
+        yaw += w * DT;
+        let q = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw);
+        let m = q.inverse_transform_vector(&field);
+        s.push(Sample::marg([0.0, 0.0, w.min(5.0)], [0.0, 0.0, G], [m.x, m.y, m.z]));
+        truth.push((q, w != 0.0));
+    }
+    (s, truth)
+}
+
+/// RMS of the orientation error (°) of `est` against the truth, over the quiet samples.
+fn rms_quiet(est: &[UnitQuaternion<f64>], truth: &[Truth]) -> f64 {
+    let e: Vec<f64> =
+        est.iter().zip(truth).filter(|(_, (_, moving))| !moving).map(|(e, (q, _))| e.angle_to(q)).collect();
+    (e.iter().map(|x| x * x).sum::<f64>() / e.len() as f64).sqrt().to_degrees()
+}
+
+#[test]
+fn each_clip_of_a_quick_series_is_recovered() {
+    let online = |p: AdaptiveParams<f64>| {
+        let (s, truth) = swings();
+        let mut f = Adaptive::new(p, Init::Fqa);
+        let est: Vec<_> = s.iter().map(|x| (f.update(x, DT), f.quaternion()).1).collect();
+        rms_quiet(&est, &truth)
+    };
+    // The second swing clips while the recovery of the first still runs: without the
+    // re-arm its loss (~93° of heading) is never taken back.
+    let rearmed = online(AdaptiveParams::default());
+    let once = online(AdaptiveParams { rearm_recovery: false, ..AdaptiveParams::default() });
+    assert!(once > 45.0, "one re-seed per recovery: {once:.1}°");
+    assert!(rearmed < 5.0, "re-armed at every clip: {rearmed:.2}°");
+}
+
+/// Offline over `swings` with the refinement's bound `refine_max` (rad/s): the largest
+/// offset (°/s) of a motion sample and the RMS error (°) over the quiet samples.
+fn offline_swings(refine_max: f64) -> (f64, f64) {
+    use drift_core::advanced::{estimate_offline, OfflineScratch};
+    use drift_core::Dt;
+    let (s, truth) = swings();
+    let n = s.len();
+    let p = AdaptiveParams { offline_refine_max: refine_max, ..AdaptiveParams::default() };
+    let (mut out, mut var) = (vec![UnitQuaternion::identity(); n], vec![0.0; n]);
+    let (mut bias, mut rest) = (vec![Vector3::zeros(); n], vec![false; n]);
+    let mut scratch = OfflineScratch { var: &mut var, bias: &mut bias, rest: &mut rest };
+    estimate_offline(&p, Init::Fqa, &s, Dt::Fixed(DT), &mut scratch, &mut out);
+    let worst = truth.iter().zip(&bias).filter(|((_, moving), _)| *moving).map(|(_, b)| b.norm()).fold(0.0, f64::max);
+    (worst.to_degrees(), rms_quiet(&out, &truth))
+}
+
+#[test]
+fn the_offline_refinement_does_not_read_a_clip_as_an_offset() {
+    // The clipped excess is a mean correction rate of degrees per second over the motion
+    // samples; read as an offset it turns every swing.
+    let (bound, err) = offline_swings(AdaptiveParams::<f64>::default().offline_refine_max);
+    let (free, err_free) = offline_swings(f64::INFINITY);
+    assert!(free > 5.0, "without the bound the refinement shifts the offset by {free:.2} °/s");
+    assert!(bound < 0.1, "with it: {bound:.3} °/s");
+    assert!(err < 5.0 && err < 0.5 * err_free, "{err:.2}° vs {err_free:.2}°");
+}

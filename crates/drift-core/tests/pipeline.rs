@@ -251,8 +251,9 @@ fn state_sizes() {
     // The adaptive filter carries the motion classifier's window (its `motion_gains`), the
     // offset's covariance and filtered regressors, the saturation stage's state,
     // parameters and coefficients and the magnetometer fit's normal equations (the
-    // ellipsoid's 9 × 9); the stage the leak's state and parameters (5064 bytes measured).
-    assert!(size_of::<Pipeline<f32>>() <= 5100);
+    // ellipsoid's 9 × 9), the bridge check's second hypothesis; the stage the leak's state
+    // and parameters (5136 bytes measured).
+    assert!(size_of::<Pipeline<f32>>() <= 5170);
 }
 
 #[test]

@@ -200,6 +200,8 @@ mod tests {
                 leak_axes: [false; 3],
                 rest_phases: 0,
                 switches: 0,
+                saturation: None,
+                bridge_switches: 0,
             },
             mag_used,
         };

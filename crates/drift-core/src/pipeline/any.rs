@@ -78,6 +78,17 @@ impl<T: Real> AnyFilter<T> {
             _ => None,
         }
     }
+
+    /// The adaptive filter's saturation counters and bridge-check switches (with its
+    /// saturation stage; the others have none).
+    pub(crate) fn saturation(&self) -> Option<(crate::saturation::SaturationDiagnostics, u32)> {
+        match self {
+            AnyFilter::Adaptive(f) if f.params().saturation_stage => {
+                Some((f.saturation_diagnostics(), f.bridge_switches()))
+            }
+            _ => None,
+        }
+    }
 }
 
 impl<T: Real> OrientationFilter<T> for AnyFilter<T> {

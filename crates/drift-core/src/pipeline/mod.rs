@@ -34,6 +34,7 @@ use crate::diagnostics::{Diagnostics, Step};
 use crate::filter::{OrientationFilter, StateError};
 use crate::motion::Category;
 use crate::sample::Sample;
+use crate::saturation::SaturationDiagnostics;
 use crate::Real;
 use nalgebra::{UnitQuaternion, Vector3};
 
@@ -60,6 +61,13 @@ pub struct PipelineDiagnostics<T: Real> {
     pub rest_phases: u32,
     /// Category changes so far.
     pub switches: u32,
+    /// The adaptive filter's saturation stage (issue 11, docs/sport.md): clipped
+    /// gyroscope and accelerometer samples and intervals, bridged samples, impacts; `None`
+    /// for the other filters and without the stage.
+    pub saturation: Option<SaturationDiagnostics>,
+    /// Times the adaptive filter's bridge check switched to the other rate (bridged or
+    /// measured) after a clipped stretch.
+    pub bridge_switches: u32,
 }
 
 /// A saved pipeline run (resume with [`Pipeline::set_state`]).
@@ -150,6 +158,8 @@ impl<T: Real> Pipeline<T> {
             leak_axes: d.leak_axes,
             rest_phases: d.rest_phases,
             switches: d.switches,
+            saturation: self.filter.saturation().map(|s| s.0),
+            bridge_switches: self.filter.saturation().map_or(0, |s| s.1),
         }
     }
 

@@ -252,6 +252,8 @@ fn run_offline<T: Real>(
         leak_axes: [false; 3],
         rest_phases: u32::try_from(r.rest_phases).unwrap_or(u32::MAX),
         switches: 0,
+        saturation: params.saturation_stage.then_some(r.saturation),
+        bridge_switches: r.bridge_switches,
     };
     Ok(RunReport { n, start: r.start, survey: None, diagnostics })
 }

@@ -7,7 +7,7 @@ use super::coeffs::Coeffs;
 use super::magcal::Correction;
 use super::params::AdaptiveParams;
 use super::state::AdaptiveState;
-use super::{acc, gyro, mag};
+use super::{acc, bridgecheck, gyro, mag};
 use crate::diagnostics::{SkipReason, Step};
 use crate::filter::{fqa_start, impl_filter, shared_methods, Init, StateError};
 use crate::lowpass::same_dt;
@@ -156,6 +156,12 @@ impl<T: Real> Adaptive<T> {
         self.state.sat.diag
     }
 
+    /// Times the bridge check (`bridge_check`) switched the orientation to the other
+    /// hypothesis (bridged or measured rate over a clipped stretch).
+    pub fn bridge_switches(&self) -> u32 {
+        self.state.bridge_switches
+    }
+
     /// `true` while the rest detector reports rest.
     pub fn at_rest(&self) -> bool {
         self.state.rest.at_rest
@@ -224,7 +230,10 @@ impl<T: Real> Adaptive<T> {
         let mut acc_trusted = true;
         let mut rec = None;
         let bridged;
+        let raw = s;
         let mut s = s;
+        // The bridge check's other rate and the stage's quasi-static flag.
+        let mut check = None;
         if p.saturation_stage {
             let q = st.q;
             let b = self.sat_coef.step(&p.saturation, &mut st.sat, s, dt, move || Some(up_in_sensor(&q)));
@@ -238,6 +247,10 @@ impl<T: Real> Adaptive<T> {
                 let dense = st.acc_clip_frac >= p.skip_clipped_acc_density;
                 acc_trusted = !(dense && (p.skip_clipped_acc_recovering || !b.recovering));
             }
+            if p.rearm_recovery && b.gyro_clipped.iter().any(|&c| c) {
+                // A new clip: its own re-seed at the next quasi-static sample.
+                st.rec_seeded = false;
+            }
             if b.recovering {
                 let first = b.quasi_static && !st.rec_seeded;
                 let restart_heading = first && b.uncertainty >= p.recovery_mag_restart;
@@ -246,15 +259,34 @@ impl<T: Real> Adaptive<T> {
             } else {
                 st.rec_seeded = false;
             }
-            if p.bridge_gyro {
+            // With the bridge check, the rate that won the last check is integrated.
+            let use_bridged = if p.bridge_check { st.prefer_bridged } else { p.bridge_gyro };
+            if use_bridged {
                 bridged = Sample { gyr: b.gyr, acc: s.acc, mag: s.mag };
                 s = &bridged;
             }
+            if p.bridge_check {
+                let other = if use_bridged { raw.gyr } else { b.gyr };
+                check = Some((other, b.quasi_static && acc_trusted));
+            }
         }
+        let q_gyr_before = st.q_gyr;
         // 1. Gyroscope: rest detection, the offset at rest, the speed class, strapdown.
         let Some(g) = gyro::update(p, c, st, s, dt) else {
             return Step::Skipped(SkipReason::NonFiniteResult);
         };
+        if let Some((other, quasi_static)) = check {
+            // 1b. Which of the two rates kept the inclination (`bridge_check`).
+            let x = bridgecheck::Input {
+                q_gyr_before,
+                used: &s.gyr,
+                other: &other,
+                bias: s.gyr - g.w,
+                quasi_static,
+                acc: (v.acc && acc_trusted).then_some(&s.acc),
+            };
+            bridgecheck::step(st, x, p.bridge_check_margin, dt);
+        }
         let mut step = Step::GyroOnly;
         // q_acc ⊗ q_gyr for the current q_acc, once formed.
         let mut q6 = None;

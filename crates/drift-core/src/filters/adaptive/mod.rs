@@ -38,6 +38,7 @@
 
 mod acc;
 pub(crate) mod bias;
+mod bridgecheck;
 mod coeffs;
 mod filter;
 mod gyro;

@@ -73,6 +73,13 @@ pub struct AdaptiveState<T: Real> {
     /// Fraction of recent accelerometer samples with a clipped axis (exponential average
     /// over `clip_density_tau`; `skip_clipped_acc`).
     pub(crate) acc_clip_frac: T,
+    /// The open bridge check (`bridge_check`, `bridgecheck.rs`): `q_gyr` integrated with
+    /// the rate the filter does not use since the stage first changed a rate.
+    pub(crate) check: Option<UnitQuaternion<T>>,
+    /// The bridge check's last winner: `true` when the bridged rate is integrated.
+    pub(crate) prefer_bridged: bool,
+    /// Times the bridge check switched `q_gyr` to the other hypothesis.
+    pub(crate) bridge_switches: u32,
     /// Step counters.
     pub(crate) diag: Diagnostics,
 }
@@ -132,6 +139,9 @@ rollback!(
     coeff_dt: T,
     rec_seeded: bool,
     acc_clip_frac: T,
+    check: Option<UnitQuaternion<T>>,
+    prefer_bridged: bool,
+    bridge_switches: u32,
 );
 
 impl<T: Real> AdaptiveState<T> {
@@ -164,6 +174,9 @@ impl<T: Real> AdaptiveState<T> {
             sat: SaturationState::default(),
             rec_seeded: false,
             acc_clip_frac: T::zero(),
+            check: None,
+            prefer_bridged: p.bridge_gyro,
+            bridge_switches: 0,
             diag: Diagnostics::default(),
         }
     }
@@ -184,6 +197,9 @@ impl<T: Real> AdaptiveState<T> {
         self.q_gyr = valid_q(&self.q_gyr)?;
         self.q_acc = valid_q(&self.q_acc)?;
         self.q_delta = valid_q(&self.q_delta)?;
+        if let Some(q) = self.check {
+            self.check = Some(valid_q(&q)?);
+        }
         check(
             self.delta.finite()
                 && self.mag_factor.finite()

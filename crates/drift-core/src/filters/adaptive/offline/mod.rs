@@ -51,6 +51,7 @@ use crate::diagnostics::Diagnostics;
 use crate::filter::Init;
 use crate::pipeline::Dt;
 use crate::sample::{finite3, Sample};
+use crate::saturation::SaturationDiagnostics;
 use crate::Real;
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use offsets::{refine_offsets, rest_phases};
@@ -94,6 +95,10 @@ pub struct OfflineReport {
     pub start: Option<usize>,
     /// The counters of the first forward pass (the online filter over the whole take).
     pub diagnostics: Diagnostics,
+    /// Its saturation stage's counters (all zero without the stage).
+    pub saturation: SaturationDiagnostics,
+    /// Its bridge-check switches.
+    pub bridge_switches: u32,
 }
 
 /// Offline estimate over a whole take with time steps `dt`: writes one orientation
@@ -157,6 +162,7 @@ pub fn estimate_offline_refined<T: Real>(
         stash(&mut out[i], f.bias_variances());
     }
     let diagnostics = f.diagnostics();
+    let (saturation, bridge_switches) = (f.saturation_diagnostics(), f.bridge_switches());
     // The magnetometer correction the whole take gave: every later pass uses it from the first
     // sample on if it fits the whole take; otherwise (a magnet carried for a while: a hard
     // iron only while it is carried) none (simulated takes with a magnet carried 20 s a
@@ -200,14 +206,17 @@ pub fn estimate_offline_refined<T: Real>(
     fixed.motion_bias = false;
     fixed.fast_start = false;
     fixed.saturation_stage = params.saturation_stage && params.offline_saturation_stage;
+    fixed.bridge_check = params.bridge_check && params.offline_bridge_check;
     fixed.tau_mag = params.offline_tau_mag;
     fixed.mag_disturbed_factor = params.offline_mag_disturbed_factor;
     fixed.mag_hard_iron = false;
     smooth(&fixed, init, samples, bias, var, out, dt, mag_cal);
     let refine = if samples.iter().any(|s| s.mag.is_some()) { refine } else { 0 };
     for _ in 0..refine {
-        refine_offsets(samples, rest, out, bias, dt);
+        if !refine_offsets(samples, rest, out, bias, dt, params.offline_refine_max) {
+            break;
+        }
         smooth(&fixed, init, samples, bias, var, out, dt, mag_cal);
     }
-    OfflineReport { n, rest_phases: phases, start, diagnostics }
+    OfflineReport { n, rest_phases: phases, start, diagnostics, saturation, bridge_switches }
 }

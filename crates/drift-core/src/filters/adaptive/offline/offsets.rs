@@ -15,13 +15,21 @@ use nalgebra::{UnitQuaternion, Vector3};
 /// 1.010 vs 0.998 on the tuning half) is the offset the gyroscope shows in motion but not
 /// at rest; the rest-phase interpolation keeps its shape. Non-finite residuals are left
 /// out.
+///
+/// A mean above `max` (rad/s) is not an offset the corrections absorbed but the motion's
+/// own (fast sport motion, where the passes disagree and their blend turns, or a clipped
+/// gyroscope): nothing is shifted and `false` is returned, which ends the refinement.
+/// Measured (first iteration, norm): at most 0.2 °/s on every BROAD, sim and rates take
+/// (a stationary magnet, 29, has the largest), 1.4 °/s on the simulated foot sprint, 2 °/s
+/// on BROAD 07 clipped at 500 °/s (docs/sport.md).
 pub(super) fn refine_offsets<T: Real>(
     samples: &[Sample<T>],
     rest: &[bool],
     out: &[UnitQuaternion<T>],
     bias: &mut [Vector3<T>],
     dt: Dt<'_, T>,
-) {
+    max: T,
+) -> bool {
     let (mut sum, mut k) = (Vector3::zeros(), 0usize);
     for (i, s) in samples.iter().enumerate().skip(1) {
         if rest[i] || !finite3(&s.gyr) {
@@ -35,12 +43,14 @@ pub(super) fn refine_offsets<T: Real>(
         }
     }
     if k == 0 {
-        return;
+        return false;
     }
     let mean = sum / T::lit(k as f64);
-    if finite3(&mean) {
-        bias.iter_mut().zip(rest).filter(|(_, r)| !**r).for_each(|(b, _)| *b -= mean);
+    if !(finite3(&mean) && mean.norm() <= max) {
+        return false;
     }
+    bias.iter_mut().zip(rest).filter(|(_, r)| !**r).for_each(|(b, _)| *b -= mean);
+    true
 }
 
 /// The rest phases (runs of `rest`).
