@@ -219,6 +219,9 @@ pub fn estimate<'py>(
     dd.set_item("b", [diag.b.x, diag.b.y, diag.b.z])?;
     dd.set_item("bias", diag.bias.map(|v| [v.x, v.y, v.z]))?;
     dd.set_item("correction", [diag.correction.x, diag.correction.y, diag.correction.z])?;
+    if let Some(c) = convert::clipping(py, &diag)? {
+        dd.set_item("clipping", c)?;
+    }
     d.set_item("diagnostics", dd)?;
     match est.survey {
         Some(s) => {

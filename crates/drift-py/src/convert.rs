@@ -334,3 +334,20 @@ where
     }
     out
 }
+
+/// The adaptive filter's clipping counters as the CLI's JSON has them (`clipping`):
+/// gyro_samples, gyro_intervals, acc_samples, acc_intervals, bridge_switches; `None` for
+/// the other filters (and without the saturation stage).
+pub fn clipping<'py>(
+    py: Python<'py>,
+    d: &drift_core::advanced::PipelineDiagnostics<f64>,
+) -> PyResult<Option<Bound<'py, pyo3::types::PyDict>>> {
+    let Some(s) = d.saturation else { return Ok(None) };
+    let c = pyo3::types::PyDict::new(py);
+    c.set_item("gyro_samples", s.gyro.samples)?;
+    c.set_item("gyro_intervals", s.gyro.intervals)?;
+    c.set_item("acc_samples", s.acc.samples)?;
+    c.set_item("acc_intervals", s.acc.intervals)?;
+    c.set_item("bridge_switches", d.bridge_switches)?;
+    Ok(Some(c))
+}

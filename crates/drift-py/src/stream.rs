@@ -200,9 +200,10 @@ impl Filter {
         self.started = false;
     }
 
-    /// Step counters since the last reset: updates, skipped, gyro_only, mag_degraded; with
-    /// a compensation mode also at_rest, category, b (1/s, per axis), bias (rad/s or None),
-    /// correction (rad/s), rest_phases, switches.
+    /// Step counters since the last reset: updates, skipped, gyro_only, mag_degraded; for
+    /// the adaptive filter clipping (a dict: gyro_samples, gyro_intervals, acc_samples,
+    /// acc_intervals, bridge_switches); with a compensation mode also at_rest, category, b
+    /// (1/s, per axis), bias (rad/s or None), correction (rad/s), rest_phases, switches.
     #[getter]
     fn diagnostics<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = self.p.diagnostics();
@@ -211,6 +212,9 @@ impl Filter {
         out.set_item("skipped", d.filter.skipped)?;
         out.set_item("gyro_only", d.filter.gyro_only)?;
         out.set_item("mag_degraded", d.filter.mag_degraded)?;
+        if let Some(c) = convert::clipping(py, &d)? {
+            out.set_item("clipping", c)?;
+        }
         if self.p.config().mode != CompensationMode::None {
             out.set_item("at_rest", d.at_rest)?;
             out.set_item("category", d.category.map(|c| c.name()))?;

@@ -193,3 +193,25 @@ def test_fqa_per_sample(fast_short):
     np.testing.assert_allclose(rotate(qn[0], d["acc"][0]), [0, 0, -np.linalg.norm(d["acc"][0])], atol=1e-9)
     with pytest.raises(ValueError, match=r"mag: expected 3 rows like"):
         drift.fqa(acc, d["mag"][:2])
+
+
+def test_clipping_is_reported():
+    """The adaptive filter's saturation stage counts what clipped (the CLI's JSON
+    `clipping`): a swing clipped in software at 5 rad/s is found in the data, both in the
+    report of estimate() and in a stream's diagnostics; the other filters have no entry."""
+    fs, n = 200.0, 1400
+    t = np.arange(n) / fs
+    w = np.where((t >= 3.0) & (t < 3.5), 12.0 * np.sin(np.pi * (t - 3.0) / 0.5), 0.0)
+    angle = np.cumsum(w) / fs
+    gyr = np.zeros((n, 3))
+    gyr[:, 0] = np.minimum(w, 5.0)
+    acc = np.stack([np.zeros(n), 9.81 * np.sin(angle), 9.81 * np.cos(angle)], axis=1)
+    _, rep = drift.estimate(gyr, acc, fs=fs, filter="adaptive", report=True)
+    c = rep["diagnostics"]["clipping"]
+    assert c["gyro_intervals"] == 1 and 50 <= c["gyro_samples"] <= 75, c
+    assert c["acc_samples"] == 0
+    f = drift.Adaptive(fs=fs)
+    f.update_batch(gyr, acc)
+    assert f.diagnostics["clipping"] == c
+    _, rep = drift.estimate(gyr, acc, fs=fs, filter="madgwick", report=True)
+    assert "clipping" not in rep["diagnostics"]

@@ -61,13 +61,17 @@ def test_reset_and_diagnostics(fast_short, name, make, batch):
     f = make(fs=FS)
     first = f.update_batch(d["gyr"], d["acc"], d["mag"])
     diag = f.diagnostics
-    assert set(diag) == {"updates", "skipped", "gyro_only", "mag_degraded"}
+    counters = {"updates", "skipped", "gyro_only", "mag_degraded"}
+    assert set(diag) == (counters | {"clipping"} if name == "Adaptive" else counters)
     assert diag["updates"] + diag["skipped"] == 500
     assert diag["skipped"] >= 1  # the NaN gyro
     if name in ("Madgwick", "Mahony"):
         assert diag["gyro_only"] == 1 and diag["mag_degraded"] == 1
     f.reset()
-    assert f.diagnostics == {"updates": 0, "skipped": 0, "gyro_only": 0, "mag_degraded": 0}
+    zero = {"updates": 0, "skipped": 0, "gyro_only": 0, "mag_degraded": 0}
+    if name == "Adaptive":
+        zero["clipping"] = dict.fromkeys(diag["clipping"], 0)
+    assert f.diagnostics == zero
     np.testing.assert_array_equal(f.update_batch(d["gyr"], d["acc"], d["mag"]), first)
 
 

@@ -35,6 +35,40 @@ fn run_writes_one_row_per_input_row_in_the_chosen_frame() {
 }
 
 #[test]
+fn run_reports_what_clipped() {
+    // The 07 excerpt's fast rotation with a 100 °/s full scale given: the stage counts the
+    // samples at the rail, online and offline, in the summary line and in the JSON; an
+    // unclipped run reports zeros in the JSON and no line; other filters have no entry.
+    let d = scratch("saturation");
+    let o = d.join("e.csv");
+    let (t, o) = (excerpt("07"), o.to_str().unwrap().to_string());
+    let t = t.to_str().unwrap();
+    for offline in [false, true] {
+        let mut args = vec!["run", t, "--filter", "adaptive", "--gyro-range", "100", "-o", &o];
+        if offline {
+            args.push("--offline");
+        }
+        let v = json(&args);
+        let c = &v["clipping"];
+        assert!(c["gyro_samples"].as_u64().unwrap() > 100, "{v}");
+        assert!(c["gyro_intervals"].as_u64().unwrap() > 1, "{v}");
+        assert!(c["bridge_switches"].is_u64(), "{v}");
+        let text = ok(&args);
+        assert!(
+            text.contains(&format!(
+                "clipping: gyroscope {} samples in {} intervals",
+                c["gyro_samples"], c["gyro_intervals"]
+            )),
+            "{text}"
+        );
+    }
+    let v = json(&["run", t, "--filter", "adaptive", "-o", &o]);
+    assert_eq!(v["clipping"]["gyro_samples"], 0, "{v}");
+    assert!(!ok(&["run", t, "--filter", "adaptive", "-o", &o]).contains("clipping:"));
+    assert!(json(&["run", t, "--filter", "madgwick", "-o", &o]).get("clipping").is_none());
+}
+
+#[test]
 fn run_every_filter_and_mode() {
     let d = scratch("modes");
     let o = d.join("e.csv");

@@ -240,7 +240,9 @@ class Filter:
     def reset(self) -> None: ...
     @property
     def diagnostics(self) -> Dict[str, Any]:
-        """updates, skipped, gyro_only, mag_degraded (+ stage flags with compensation)."""
+        """updates, skipped, gyro_only, mag_degraded (+ clipping for Adaptive: gyro_samples,
+        gyro_intervals, acc_samples, acc_intervals, bridge_switches; + stage flags with
+        compensation)."""
     @property
     def params(self) -> Dict[str, float]: ...
 

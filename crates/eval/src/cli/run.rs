@@ -44,6 +44,32 @@ struct RunReport {
     mag_degraded: u32,
     category: Option<&'static str>,
     rest_phases: u32,
+    /// The adaptive filter's saturation stage: what clipped (absent for other filters).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    clipping: Option<Clipping>,
+}
+
+/// Clipping found by the adaptive filter's saturation stage (issue 11, docs/sport.md).
+#[derive(Serialize)]
+struct Clipping {
+    /// Gyroscope samples with a clipped axis, and their runs.
+    gyro_samples: u32,
+    gyro_intervals: u32,
+    /// Accelerometer samples with a clipped axis, and their runs.
+    acc_samples: u32,
+    acc_intervals: u32,
+    /// Times the bridge check took the other rate (bridged or measured) after a clip.
+    bridge_switches: u32,
+}
+
+impl Clipping {
+    fn line(&self) -> String {
+        format!(
+            "clipping: gyroscope {} samples in {} intervals, accelerometer {} samples in {} intervals; \
+             bridge-check switches: {}",
+            self.gyro_samples, self.gyro_intervals, self.acc_samples, self.acc_intervals, self.bridge_switches
+        )
+    }
 }
 
 /// Runs the command.
@@ -75,6 +101,13 @@ pub fn main(a: RunArgs, json: bool) -> CliResult<()> {
         mag_degraded: d.mag_degraded,
         category: est.category().map(|c| c.name()),
         rest_phases: est.rest_phases(),
+        clipping: est.diagnostics.saturation.map(|s| Clipping {
+            gyro_samples: s.gyro.samples,
+            gyro_intervals: s.gyro.intervals,
+            acc_samples: s.acc.samples,
+            acc_intervals: s.acc.intervals,
+            bridge_switches: est.diagnostics.bridge_switches,
+        }),
     };
     if json {
         super::print_json(&rep)?;
@@ -93,6 +126,9 @@ pub fn main(a: RunArgs, json: bool) -> CliResult<()> {
         );
         if let Some(c) = est.category() {
             println!("compensation: category {c} at the end, {} rest phases found", est.rest_phases());
+        }
+        if let Some(c) = rep.clipping.as_ref().filter(|c| c.gyro_samples > 0 || c.acc_samples > 0) {
+            println!("{}", c.line());
         }
     }
     let mode = spec.compensation.trim().to_ascii_lowercase();
