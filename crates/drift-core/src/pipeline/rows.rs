@@ -14,6 +14,7 @@ use crate::diagnostics::Diagnostics;
 use crate::filter::{Init, OrientationFilter};
 use crate::filters::{Adaptive, GyroIntegration, Kalman, Madgwick, Mahony};
 use crate::sample::Sample;
+use crate::saturation::SaturationDiagnostics;
 use crate::Real;
 use nalgebra::{UnitQuaternion, Vector3};
 
@@ -74,7 +75,7 @@ pub fn run_rows<T: Real>(
     let out = &mut out[..n];
     let v = |r: &[T; 3]| Vector3::new(r[0], r[1], r[2]);
     let g = rows.gyr.iter();
-    let (start, diag) = match (rows.acc, rows.mag) {
+    let ran = match (rows.acc, rows.mag) {
         // Which measurements there are is decided once, outside the loop.
         (Some(acc), Some(mag)) => {
             let s = g.zip(acc).zip(mag).map(|((g, a), m)| Sample::marg(*g, *a, *m));
@@ -91,7 +92,7 @@ pub fn run_rows<T: Real>(
         }
     };
     let cfg = PipelineConfig { filter: *filter, init, ..PipelineConfig::default() };
-    report(&cfg, n, start, diag)
+    report(&cfg, n, ran)
 }
 
 /// `[w, x, y, z]` of `q`.
@@ -100,22 +101,26 @@ fn wxyz<T: Real>(q: &UnitQuaternion<T>) -> [T; 4] {
     [q.w, q.i, q.j, q.k]
 }
 
-/// The report of a run without compensation: the stage's diagnostics are those of a stage
-/// that never ran (as in a [`Pipeline`] with no compensation), the filter's are `diag`.
-pub(crate) fn report<T: Real>(
-    cfg: &PipelineConfig<T>,
-    n: usize,
+/// What [`plain`] ran: the first sample with an orientation, the filter's counters and the
+/// adaptive filter's saturation counters and bridge-check switches.
+pub(crate) struct Ran {
     start: Option<usize>,
     diag: Diagnostics,
-) -> RunReport<T> {
+    saturation: Option<(SaturationDiagnostics, u32)>,
+}
+
+/// The report of a run without compensation: the stage's diagnostics are those of a stage
+/// that never ran (as in a [`Pipeline`] with no compensation), the filter's are `ran`'s.
+pub(crate) fn report<T: Real>(cfg: &PipelineConfig<T>, n: usize, ran: Ran) -> RunReport<T> {
     let mut diagnostics = Pipeline::new(*cfg).diagnostics();
-    diagnostics.filter = diag;
-    RunReport { n, start, survey: None, diagnostics }
+    diagnostics.filter = ran.diag;
+    diagnostics.saturation = ran.saturation.map(|s| s.0);
+    diagnostics.bridge_switches = ran.saturation.map_or(0, |s| s.1);
+    RunReport { n, start: ran.start, survey: None, diagnostics }
 }
 
 /// The shared loop: `filter` (starting as `init` says) over `samples` with steps `dt`,
-/// `out[i] = put(q)` after sample i; stops at the shortest of the three. Returns the first
-/// sample with an orientation and the filter's counters.
+/// `out[i] = put(q)` after sample i; stops at the shortest of the three.
 #[inline]
 pub(crate) fn plain<T: Real, O>(
     filter: &FilterParams<T>,
@@ -124,13 +129,18 @@ pub(crate) fn plain<T: Real, O>(
     dt: Dt<'_, T>,
     out: &mut [O],
     put: impl Fn(&UnitQuaternion<T>) -> O,
-) -> (Option<usize>, Diagnostics) {
+) -> Ran {
+    let ran = |(start, f): (Option<usize>, Diagnostics)| Ran { start, diag: f, saturation: None };
     match *filter {
-        FilterParams::Gi(p) => steps::<T, GyroIntegration<T>, O>(p, init, samples, dt, out, put),
-        FilterParams::Madgwick(p) => steps::<T, Madgwick<T>, O>(p, init, samples, dt, out, put),
-        FilterParams::Mahony(p) => steps::<T, Mahony<T>, O>(p, init, samples, dt, out, put),
-        FilterParams::Kalman(p) => steps::<T, Kalman<T>, O>(p, init, samples, dt, out, put),
-        FilterParams::Adaptive(p) => steps::<T, Adaptive<T>, O>(p, init, samples, dt, out, put),
+        FilterParams::Gi(p) => ran(steps::<T, GyroIntegration<T>, O>(p, init, samples, dt, out, put).0),
+        FilterParams::Madgwick(p) => ran(steps::<T, Madgwick<T>, O>(p, init, samples, dt, out, put).0),
+        FilterParams::Mahony(p) => ran(steps::<T, Mahony<T>, O>(p, init, samples, dt, out, put).0),
+        FilterParams::Kalman(p) => ran(steps::<T, Kalman<T>, O>(p, init, samples, dt, out, put).0),
+        FilterParams::Adaptive(p) => {
+            let (r, f) = steps::<T, Adaptive<T>, O>(p, init, samples, dt, out, put);
+            let saturation = p.saturation_stage.then(|| (f.saturation_diagnostics(), f.bridge_switches()));
+            Ran { saturation, ..ran(r) }
+        }
     }
 }
 
@@ -143,7 +153,7 @@ fn steps<T: Real, F: OrientationFilter<T>, O>(
     dt: Dt<'_, T>,
     out: &mut [O],
     put: impl Fn(&UnitQuaternion<T>) -> O,
-) -> (Option<usize>, Diagnostics) {
+) -> ((Option<usize>, Diagnostics), F) {
     match dt {
         Dt::Fixed(d) => each::<T, F, O>(params, init, samples, core::iter::repeat(d), out, put),
         Dt::PerSample(d) => each::<T, F, O>(params, init, samples, d.iter().copied(), out, put),
@@ -162,7 +172,7 @@ fn each<T: Real, F: OrientationFilter<T>, O>(
     dts: impl Iterator<Item = T>,
     out: &mut [O],
     put: impl Fn(&UnitQuaternion<T>) -> O,
-) -> (Option<usize>, Diagnostics) {
+) -> ((Option<usize>, Diagnostics), F) {
     let mut f = F::new(params, init);
     let mut start = None;
     for (i, ((s, dt), o)) in samples.zip(dts).zip(out.iter_mut()).enumerate() {
@@ -172,5 +182,5 @@ fn each<T: Real, F: OrientationFilter<T>, O>(
         }
         *o = put(&f.quaternion());
     }
-    (start, f.diagnostics())
+    ((start, f.diagnostics()), f)
 }

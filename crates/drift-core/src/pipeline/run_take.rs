@@ -204,8 +204,8 @@ fn run_each<T: Real, F: FnMut(usize, &Pipeline<T>)>(
     }
     if let (CompensationMode::None, None) = (cfg.mode, &each) {
         // No compensation: the filter alone, in the loop `advanced::run_rows` runs too.
-        let (start, diag) = rows::plain(&cfg.filter, cfg.init, samples.iter().copied(), dt, out, |q| *q);
-        return Ok(rows::report(cfg, n, start, diag));
+        let ran = rows::plain(&cfg.filter, cfg.init, samples.iter().copied(), dt, out, |q| *q);
+        return Ok(rows::report(cfg, n, ran));
     }
     let survey = first_pass(cfg, samples, dt);
     let mut p = Pipeline::with_prior(*cfg, survey.map(|s| s.prior()).unwrap_or_default());
