@@ -27,7 +27,9 @@
 //!    finds clipped gyroscope and accelerometer axes and how uncertain the orientation
 //!    became; while it is, the inclination time constant is shortened, the accelerometer
 //!    low-pass filter re-seeded at the first quasi-static sample and the in-motion offset
-//!    frozen ([`AdaptiveParams::saturation_stage`]).
+//!    frozen ([`AdaptiveParams::saturation_stage`]); at that sample gravity decides whether
+//!    the bridged or the measured rate kept the orientation (`bridgecheck`,
+//!    [`AdaptiveParams::bridge_check`]).
 //!
 //! Output: `q = R_z(delta) ⊗ q_acc ⊗ q_gyr`, sensor → ENU. One step is the gyroscope part
 //! (`gyro`: 1, 5 at rest, 6), the accelerometer part (`acc`: 2, 5 in motion) and the

@@ -39,7 +39,8 @@
 //!    offset error (BROAD 18 in 6D: a steady 0.08 °/s the shifts never reduce, 0.78° →
 //!    5.96°), and the smoothed offset of step 1 is better left alone (6D BROAD 1.69 →
 //!    1.38°; a least-squares variant on the horizontal residual was worse at every ridge
-//!    tried).
+//!    tried). A mean above `offline_refine_max` (1 °/s) is the motion's, not an offset (a
+//!    clipped gyroscope, fast sport motion): the refinement stops there.
 //!
 //! `smooth` holds steps 2-3, `offsets` step 4 (and the rest-phase count). Time steps come
 //! as a [`Dt`]: fixed, or per sample from timestamps.
