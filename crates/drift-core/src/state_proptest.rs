@@ -246,6 +246,7 @@ impl Pool {
             acc_clip_frac: self.t(),
             check: if self.b() { Some(self.q()) } else { None },
             prefer_bridged: self.b(),
+            prev_quasi_static: self.b(),
             bridge_switches: self.u(),
             diag: self.diag(),
         }

@@ -247,10 +247,12 @@ impl<T: Real> Adaptive<T> {
                 let dense = st.acc_clip_frac >= p.skip_clipped_acc_density;
                 acc_trusted = !(dense && (p.skip_clipped_acc_recovering || !b.recovering));
             }
-            if p.rearm_recovery && b.gyro_clipped.iter().any(|&c| c) {
-                // A new clip: its own re-seed at the next quasi-static sample.
+            if p.rearm_recovery && b.quasi_static && !st.prev_quasi_static {
+                // A new still moment: a re-seed of its own (the last one may have come from
+                // a moment mid-swing, or before another clip).
                 st.rec_seeded = false;
             }
+            st.prev_quasi_static = b.quasi_static;
             if b.recovering {
                 let first = b.quasi_static && !st.rec_seeded;
                 let restart_heading = first && b.uncertainty >= p.recovery_mag_restart;

@@ -215,33 +215,37 @@ pub struct AdaptiveParams<T: Real> {
     /// the next quasi-static sample the filter takes that hypothesis (and integrates its
     /// rate from then on) if it puts gravity closer to the measured specific force by more
     /// than `bridge_check_margin`; `bridge_gyro` is then only the first hypothesis. Default
-    /// `true`: sport suite 15.55° → 14.29° online (simulated ±2000 °/s 8.11° → 6.72°,
-    /// ±1000 °/s 15.69° → 11.63°; clipped BROAD unchanged, its clips rarely end in a
-    /// quasi-static moment) and 12.91° → 12.09° offline; `bridge_gyro` alone 17.40°
-    /// (docs/sport.md). Nothing changes where the stage changes no rate.
+    /// `true`: sport suite 14.29° → 12.93° online (simulated 17.46° → 15.05°; clipped BROAD
+    /// unchanged, its clips rarely end in a quasi-static moment) and 11.21° → 10.37°
+    /// offline (the check in every pass); `bridge_gyro` alone 17.40° (before the re-arm;
+    /// docs/sport.md). Nothing changes where the stage changes no rate.
     pub bridge_check: bool,
     /// The margin of `bridge_check`, rad. Default 2° (the tilt noise of one quasi-static
-    /// sample is about 1°; sport suite 14.26° with 1°, 14.32° with 4°).
+    /// sample is about 1°; before the re-arm, sport suite 14.26° with 1° as with 2°, 14.32°
+    /// with 4°).
     pub bridge_check_margin: T,
     /// Run the bridge check in the offline forward and backward passes too (their first,
-    /// online pass runs it with `bridge_check`). Default `true` (sport suite offline 12.91°
-    /// → 12.09°).
+    /// online pass runs it with `bridge_check`). Default `true` (sport suite offline 11.21°
+    /// → 10.37°).
     pub offline_bridge_check: bool,
     /// Largest offset shift the offline refinement in motion accepts, rad/s (its step 4;
     /// a larger mean correction rate is the motion's, not an offset, and ends the
     /// refinement). Default 1 °/s: every BROAD, sim and rates take stays below 0.2 °/s
     /// (a category take of the simulator between 0.5 and 1: 4.58° against 4.59° with a
     /// bound of 0.5), the simulated sprints and clipped BROAD trials reach 1.4-2 °/s. Sport
-    /// suite offline 14.91° → 12.09° (bounds 0.3 to 1 the same, 1.5 12.27°; docs/sport.md).
+    /// suite offline 12.87° → 10.37° (before the re-arm, bounds 0.3 to 1 gave the same, 1.5
+    /// 12.27° against 12.09°; docs/sport.md).
     /// Infinite = no bound.
     pub offline_refine_max: T,
-    /// Re-arm the recovery at every clipped gyroscope sample: the next quasi-static sample
-    /// re-seeds the inclination (and, for a large clip, restarts the heading) again even
-    /// when the recovery of an earlier clip has not ended. Default `true`: without it a
-    /// swing that clips again within the recovery of the one before keeps its loss (six
-    /// clipped yaw swings 2 s apart, RMS over the quiet samples: 81° → 0.0°; sport suite
-    /// 14.29° → 14.26°, offline 12.09° → 11.48°, clipped BROAD offline 9.25° → 8.20°;
-    /// docs/sport.md).
+    /// Re-arm the recovery at every still moment: the first sample of every run of
+    /// quasi-static samples re-seeds the inclination (and, while the clip's uncertainty is
+    /// large, restarts the heading), not only the first of the recovery. Default `true`.
+    /// A rate passing through zero mid-swing with `|a| ≈ g` makes a one-sample quasi-static
+    /// run that took the only re-seed (the kick at ±500 °/s: 93.5° → 56.5°), and a swing
+    /// that clips again within the recovery of the one before kept its loss (six clipped
+    /// yaw swings 2 s apart, RMS over the quiet samples: 81° → 0.0°). Sport suite 14.29° →
+    /// 12.93° (simulated 17.46° → 15.05°, clipped BROAD 10.14° → 10.14°), offline 12.09° →
+    /// 10.37° (docs/sport.md).
     pub rearm_recovery: bool,
     /// Hold the accelerometer out of the inclination correction while its clipped samples
     /// are dense (at least `skip_clipped_acc_density` of the recent samples have a

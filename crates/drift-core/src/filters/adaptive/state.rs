@@ -76,6 +76,8 @@ pub struct AdaptiveState<T: Real> {
     /// The open bridge check (`bridge_check`, `bridgecheck.rs`): `q_gyr` integrated with
     /// the rate the filter does not use since the stage first changed a rate.
     pub(crate) check: Option<UnitQuaternion<T>>,
+    /// The stage's quasi-static flag of the previous step (`rearm_recovery`).
+    pub(crate) prev_quasi_static: bool,
     /// The bridge check's last winner: `true` when the bridged rate is integrated.
     pub(crate) prefer_bridged: bool,
     /// Times the bridge check switched `q_gyr` to the other hypothesis.
@@ -141,6 +143,7 @@ rollback!(
     acc_clip_frac: T,
     check: Option<UnitQuaternion<T>>,
     prefer_bridged: bool,
+    prev_quasi_static: bool,
     bridge_switches: u32,
 );
 
@@ -176,6 +179,7 @@ impl<T: Real> AdaptiveState<T> {
             acc_clip_frac: T::zero(),
             check: None,
             prefer_bridged: p.bridge_gyro,
+            prev_quasi_static: false,
             bridge_switches: 0,
             diag: Diagnostics::default(),
         }
