@@ -195,13 +195,15 @@ pub struct AdaptiveParams<T: Real> {
     /// sport suite (docs/sport.md), with the default `recovery_mag_restart`: 12.10° with
     /// none, 11.54° with 1 s, 11.39° with 0.5 s or 0.25 s. Infinite = no heading recovery.
     pub recovery_tau_mag_min: T,
-    /// Uncertainty of the clipped angle, rad, from which the first quasi-static sample of
-    /// a recovery also restarts the heading as at the start (the fast start of VQF
-    /// `updateMag`: gain 1, 1/2, 1/3, … for `tau_mag`, averaging the field's heading; the
-    /// offset is not learned while the recovery lasts). Default 0.15 (≈ 8.6°, three times the
-    /// stage's recovery threshold). Sport suite 19.73° → 18.58° (clipped BROAD 12.37° →
-    /// 11.39°, simulated sport 25.34° → 24.06°); from every recovery (0) 20.04°, from
-    /// 0.35 rad 18.65°, from 0.75 rad 19.16°. Infinite = never.
+    /// Uncertainty of the clipped angle, rad, from which the re-seeding quasi-static samples
+    /// of a recovery also restart the heading as at the start (the fast start of VQF
+    /// `updateMag`: gain 1, 1/2, 1/3, … for `tau_mag`, averaging the field's heading, not
+    /// while the field is rejected; the offset is not learned while the recovery lasts).
+    /// Default 0: at every still moment of every recovery (since the re-arm at every still
+    /// moment, 2026-12-25: sport suite 12.93° with 0.15 → 12.34°, offline 10.37° → 9.74°,
+    /// simulated 15.05° → 14.01°, the golf swing at ±500 °/s 58.1° → 38.7°; 0.07 12.38°,
+    /// 0.1 12.68°; clipped BROAD 10.14° either way). Before that re-arm 0.15 was the best:
+    /// 18.58° against 20.04° at 0 (docs/sport.md). Infinite = never.
     pub recovery_mag_restart: T,
     /// Integrate the stage's bridged rate (its estimate of the clipped excess) instead of
     /// the measured one. Default `false`: measured on the sport suite (docs/sport.md),
@@ -329,7 +331,7 @@ impl<T: Real> Default for AdaptiveParams<T> {
             },
             recovery_tau_acc_min: T::lit(0.6),
             recovery_tau_mag_min: T::lit(0.5),
-            recovery_mag_restart: T::lit(0.15),
+            recovery_mag_restart: T::zero(),
             bridge_gyro: false,
             bridge_check: true,
             rearm_recovery: true,
