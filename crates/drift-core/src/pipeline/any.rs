@@ -83,9 +83,7 @@ impl<T: Real> AnyFilter<T> {
     /// saturation stage; the others have none).
     pub(crate) fn saturation(&self) -> Option<(crate::saturation::SaturationDiagnostics, u32)> {
         match self {
-            AnyFilter::Adaptive(f) if f.params().saturation_stage => {
-                Some((f.saturation_diagnostics(), f.bridge_switches()))
-            }
+            AnyFilter::Adaptive(f) => f.clipping(),
             _ => None,
         }
     }

@@ -138,8 +138,7 @@ pub(crate) fn plain<T: Real, O>(
         FilterParams::Kalman(p) => ran(steps::<T, Kalman<T>, O>(p, init, samples, dt, out, put).0),
         FilterParams::Adaptive(p) => {
             let (r, f) = steps::<T, Adaptive<T>, O>(p, init, samples, dt, out, put);
-            let saturation = p.saturation_stage.then(|| (f.saturation_diagnostics(), f.bridge_switches()));
-            Ran { saturation, ..ran(r) }
+            Ran { saturation: f.clipping(), ..ran(r) }
         }
     }
 }

@@ -162,6 +162,12 @@ impl<T: Real> Adaptive<T> {
         self.state.bridge_switches
     }
 
+    /// The saturation counters and bridge-check switches the reports carry; `None` without
+    /// `saturation_stage`.
+    pub(crate) fn clipping(&self) -> Option<(SaturationDiagnostics, u32)> {
+        self.params.saturation_stage.then(|| (self.saturation_diagnostics(), self.bridge_switches()))
+    }
+
     /// `true` while the rest detector reports rest.
     pub fn at_rest(&self) -> bool {
         self.state.rest.at_rest
