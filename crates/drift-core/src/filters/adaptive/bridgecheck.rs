@@ -42,28 +42,27 @@ pub(super) struct Input<'a, T: Real> {
     pub other: &'a Vector3<T>,
     /// The offset the gyroscope step removed, rad/s.
     pub bias: Vector3<T>,
-    /// The stage's quasi-static flag.
-    pub quasi_static: bool,
-    /// The specific force when usable and trusted, m/s^2.
-    pub acc: Option<&'a Vector3<T>>,
+    /// The specific force of a quasi-static sample (the stage's test) whose accelerometer
+    /// is usable and trusted, m/s^2; `None` otherwise.
+    pub still_acc: Option<&'a Vector3<T>>,
 }
 
-/// One step of the check (`st.check` holds `q_alt` while a check is open). Returns `true`
-/// when it switched to the other hypothesis.
+/// One step of the check (`st.check` holds `q_alt` while a check is open; a switch is
+/// counted in `st.bridge_switches`).
 #[inline(always)]
-pub(super) fn step<T: Real>(st: &mut AdaptiveState<T>, x: Input<'_, T>, margin: T, dt: T) -> bool {
+pub(super) fn step<T: Real>(st: &mut AdaptiveState<T>, x: Input<'_, T>, margin: T, dt: T) {
     let q_alt = match st.check {
         Some(q) => q,
-        None if x.other == x.used => return false,
+        None if x.other == x.used => return,
         None => x.q_gyr_before,
     };
     let Some(q_alt) = integrate_small(&q_alt, &(x.other - x.bias), dt) else {
         st.check = None;
-        return false;
+        return;
     };
-    let Some(a) = x.acc.filter(|_| x.quasi_static) else {
+    let Some(a) = x.still_acc else {
         st.check = Some(q_alt);
-        return false;
+        return;
     };
     st.check = None;
     // Gravity in the pseudo-inertial frame of each hypothesis against the vertical the
@@ -72,14 +71,11 @@ pub(super) fn step<T: Real>(st: &mut AdaptiveState<T>, x: Input<'_, T>, margin: 
     let err_used = angle(&(st.q_gyr * a), &v);
     let err_alt = angle(&(q_alt * a), &v);
     // (A NaN margin or error never switches.)
-    let better = err_alt + margin < err_used;
-    if !better {
-        return false;
+    if err_alt + margin < err_used {
+        st.q_gyr = q_alt;
+        st.prefer_bridged = !st.prefer_bridged;
+        st.bridge_switches = st.bridge_switches.saturating_add(1);
     }
-    st.q_gyr = q_alt;
-    st.prefer_bridged = !st.prefer_bridged;
-    st.bridge_switches = st.bridge_switches.saturating_add(1);
-    true
 }
 
 /// Angle between two vectors, rad (atan2 form: exact near 0 and π; 0 for a zero vector).

@@ -238,7 +238,7 @@ impl<T: Real> Adaptive<T> {
         let bridged;
         let raw = s;
         let mut s = s;
-        // The bridge check's other rate and the stage's quasi-static flag.
+        // The bridge check's other rate and whether the sample is still.
         let mut check = None;
         if p.saturation_stage {
             let q = st.q;
@@ -275,7 +275,7 @@ impl<T: Real> Adaptive<T> {
             }
             if p.bridge_check {
                 let other = if use_bridged { raw.gyr } else { b.gyr };
-                check = Some((other, b.quasi_static && acc_trusted));
+                check = Some((other, b.quasi_static));
             }
         }
         let q_gyr_before = st.q_gyr;
@@ -290,8 +290,7 @@ impl<T: Real> Adaptive<T> {
                 used: &s.gyr,
                 other: &other,
                 bias: s.gyr - g.w,
-                quasi_static,
-                acc: (v.acc && acc_trusted).then_some(&s.acc),
+                still_acc: (quasi_static && v.acc && acc_trusted).then_some(&s.acc),
             };
             bridgecheck::step(st, x, p.bridge_check_margin, dt);
         }
