@@ -81,6 +81,7 @@ mod rest;
 mod sample;
 mod saturation;
 mod suit;
+mod trig;
 #[cfg(test)]
 extern crate std;
 

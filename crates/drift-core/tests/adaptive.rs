@@ -3,7 +3,7 @@
 //! passes, and arbitrary (NaN/inf/huge/zero) input.
 
 use drift_core::advanced::{estimate_offline, OfflineScratch};
-use drift_core::{Adaptive, AdaptiveParams, Dt, Init, Sample, Step};
+use drift_core::{Adaptive, AdaptiveParams, Dt, Init, Sample, SkipReason, Step};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use proptest::prelude::*;
 
@@ -320,6 +320,63 @@ proptest! {
         let mut scratch = OfflineScratch { var: &mut var, bias: &mut bias, rest: &mut rest };
         estimate_offline(&p, Init::Fqa, &s, Dt::Fixed(0.01), &mut scratch, &mut out);
         prop_assert!(out.iter().all(|q| q.coords.iter().all(|v| v.is_finite())));
+    }
+}
+
+/// A value of one axis inside the filter's no-rollback envelope (±`max`): ordinary values,
+/// zeros, the envelope's edges, tiny ones.
+fn inside(max: f64) -> impl Strategy<Value = f64> {
+    prop_oneof![
+        6 => -max / 100.0..max / 100.0,
+        2 => -max..max,
+        1 => Just(0.0),
+        1 => Just(max),
+        1 => Just(-max),
+        1 => Just(1e-300),
+    ]
+}
+
+fn envelope_sample() -> impl Strategy<Value = (Sample<f64>, f64)> {
+    (
+        [inside(1e3), inside(1e3), inside(1e3)],
+        [inside(1e4), inside(1e4), inside(1e4)],
+        prop::option::of([inside(1e4), inside(1e4), inside(1e4)]),
+        prop_oneof![4 => Just(0.01), 2 => 1e-4..0.05f64, 1 => 0.05..1.0f64, 1 => Just(1.0), 1 => Just(1e-9)],
+    )
+        .prop_map(|(g, a, m, dt)| {
+            let v = |x: [f64; 3]| Vector3::new(x[0], x[1], x[2]);
+            (Sample { gyr: v(g), acc: v(a), mag: m.map(v) }, dt)
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+    /// Inside the envelope the filter keeps no rollback point (filter.rs `within_envelope`):
+    /// no step there may fail, whatever the mechanisms on, in f64 and f32.
+    #[test]
+    fn inside_the_envelope_no_step_fails(seq in proptest::collection::vec(envelope_sample(), 1..300), levers in 0u32..4096) {
+        let on = |k: u32| levers & (1 << k) != 0;
+        let p = AdaptiveParams {
+            rest_bias: !on(0), motion_bias: !on(1), acc_rejection: on(2), separate_heading: !on(3),
+            mag_rejection: !on(4), motion_gains: on(5), saturation_stage: !on(6), bridge_gyro: on(7),
+            bridge_check: !on(8), mag_hard_iron: !on(9), mag_soft_iron: !on(10), skip_clipped_acc: on(11),
+            ..AdaptiveParams::default()
+        };
+        let p32 = AdaptiveParams::<f32> {
+            rest_bias: p.rest_bias, motion_bias: p.motion_bias, acc_rejection: p.acc_rejection,
+            separate_heading: p.separate_heading, mag_rejection: p.mag_rejection, motion_gains: p.motion_gains,
+            saturation_stage: p.saturation_stage, bridge_gyro: p.bridge_gyro, bridge_check: p.bridge_check,
+            mag_hard_iron: p.mag_hard_iron, mag_soft_iron: p.mag_soft_iron, skip_clipped_acc: p.skip_clipped_acc,
+            ..AdaptiveParams::default()
+        };
+        let mut f = Adaptive::new(p, Init::Fqa);
+        let mut g = Adaptive::<f32>::new(p32, Init::Fqa);
+        for (i, (s, dt)) in seq.iter().enumerate() {
+            let failed = Step::Skipped(SkipReason::NonFiniteResult);
+            prop_assert_ne!(f.update(s, *dt), failed, "f64 sample {}", i);
+            let c = |v: Vector3<f64>| v.map(|e| e as f32);
+            prop_assert_ne!(g.update(&Sample { gyr: c(s.gyr), acc: c(s.acc), mag: s.mag.map(c) }, *dt as f32), failed, "f32 sample {}", i);
+        }
     }
 }
 

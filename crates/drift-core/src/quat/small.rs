@@ -35,7 +35,7 @@ pub(crate) fn integrate_small<T: Real>(q: &UnitQuaternion<T>, w: &Vector3<T>, dt
         let c = T::one() - t2 * (T::lit(0.5) - t2 * T::lit(1.0 / 24.0));
         let k = h * (T::one() - t2 * (T::lit(1.0 / 6.0) - t2 * T::lit(1.0 / 120.0)));
         let dq = Quaternion::new(c, w.x * k, w.y * k, w.z * k);
-        super::normalize(q.quaternion() * dq)
+        super::normalize(qmul(q.quaternion(), &dq))
     } else {
         super::integrate_exact(q, w, dt)
     }
@@ -80,13 +80,34 @@ pub(crate) fn row_z<T: Real>(q: &UnitQuaternion<T>) -> Vector3<T> {
 /// (earth frame, horizontal). VQF 2023 §3.2, the inclination correction quaternion.
 #[inline(always)]
 pub(crate) fn tilt_to_vertical<T: Real>(v: &Vector3<T>) -> Vector3<T> {
-    // axis v × z = (v.y, -v.x, 0); angle acos(v.z).
-    let s = (v.x * v.x + v.y * v.y).sqrt();
+    // axis v × z = (v.y, -v.x, 0); angle atan2(s, v.z), s = |v × z|.
+    let s2 = v.x * v.x + v.y * v.y;
+    if v.z > T::zero() && s2 < T::lit(0.01) * v.z * v.z && s2 >= T::lit(1e-24) {
+        // The small angle of a running filter: angle / s = atan(t)/t / v.z for t = s / v.z,
+        // by atan2_small's series in u = t² (no square root, one division).
+        let inv = T::one() / v.z;
+        let u = s2 * inv * inv;
+        return Vector3::new(v.y, -v.x, T::zero()) * ((T::one() + u * atan_series(u)) * inv);
+    }
+    let s = s2.sqrt();
     if s < T::lit(1e-12) {
         return if v.z >= T::zero() { Vector3::zeros() } else { Vector3::new(T::pi(), T::zero(), T::zero()) };
     }
     let ang = atan2_small(s, v.z);
     Vector3::new(v.y, -v.x, T::zero()) * (ang / s)
+}
+
+/// `(atan(t) − t) / t³` as a series in `u = t²` (k = 1..7 of atan(t) = Σ (-1)^k t^(2k+1) /
+/// (2k+1)), for `u < 0.01`.
+#[inline(always)]
+fn atan_series<T: Real>(u: T) -> T {
+    let mut p = T::lit(-1.0 / 15.0);
+    p = T::lit(1.0 / 13.0) + u * p;
+    p = T::lit(-1.0 / 11.0) + u * p;
+    p = T::lit(1.0 / 9.0) + u * p;
+    p = T::lit(-1.0 / 7.0) + u * p;
+    p = T::lit(1.0 / 5.0) + u * p;
+    T::lit(-1.0 / 3.0) + u * p
 }
 
 /// `y.atan2(x)`; for the small angles of a running filter (`x > 0`, `|y| < 0.1 x`) the
@@ -97,16 +118,9 @@ pub(crate) fn atan2_small<T: Real>(y: T, x: T) -> T {
     if x > T::zero() && y.abs() < T::lit(0.1) * x {
         let t = y / x;
         let u = t * t;
-        let mut p = T::lit(-1.0 / 15.0);
-        p = T::lit(1.0 / 13.0) + u * p;
-        p = T::lit(-1.0 / 11.0) + u * p;
-        p = T::lit(1.0 / 9.0) + u * p;
-        p = T::lit(-1.0 / 7.0) + u * p;
-        p = T::lit(1.0 / 5.0) + u * p;
-        p = T::lit(-1.0 / 3.0) + u * p;
-        t + t * u * p
+        t + t * u * atan_series(u)
     } else {
-        y.atan2(x)
+        crate::trig::atan2(y, x)
     }
 }
 
@@ -141,6 +155,44 @@ pub(crate) fn renormalize<T: Real>(q: UnitQuaternion<T>) -> UnitQuaternion<T> {
     UnitQuaternion::new_unchecked(Quaternion::new(q.w * inv, q.i * inv, q.j * inv, q.k * inv))
 }
 
+/// `a ⊗ b`, bit for bit nalgebra's `Quaternion * Quaternion` (the same products in the
+/// same order), always inlined: in a binary with many filters the operator is compiled as a
+/// call, and the filter's chain of products then waits on memory round trips.
+#[inline(always)]
+pub(crate) fn qmul<T: Real>(a: &Quaternion<T>, b: &Quaternion<T>) -> Quaternion<T> {
+    let (a0, a1, a2, a3) = (a.i, a.j, a.k, a.w);
+    let (b0, b1, b2, b3) = (b.i, b.j, b.k, b.w);
+    Quaternion::new(
+        a3 * b3 - a0 * b0 - a1 * b1 - a2 * b2,
+        a3 * b0 + a0 * b3 + a1 * b2 - a2 * b1,
+        a3 * b1 - a0 * b2 + a1 * b3 + a2 * b0,
+        a3 * b2 + a0 * b1 - a1 * b0 + a2 * b3,
+    )
+}
+
+/// `a ⊗ b` of two rotations ([`qmul`]).
+#[inline(always)]
+pub(crate) fn umul<T: Real>(a: &UnitQuaternion<T>, b: &UnitQuaternion<T>) -> UnitQuaternion<T> {
+    UnitQuaternion::new_unchecked(qmul(a.quaternion(), b.quaternion()))
+}
+
+/// `q v q*`, bit for bit nalgebra's `UnitQuaternion * Vector3` (`t = 2 u × v`,
+/// `v + w t + u × t`, summed in its order), always inlined ([`qmul`]).
+#[inline(always)]
+pub(crate) fn rotate<T: Real>(q: &UnitQuaternion<T>, v: &Vector3<T>) -> Vector3<T> {
+    let u = q.quaternion().vector();
+    let cross = |a: &Vector3<T>, b: &Vector3<T>| {
+        Vector3::new(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x)
+    };
+    let u = Vector3::new(u[0], u[1], u[2]);
+    let two = T::lit(2.0);
+    let t = cross(&u, v);
+    let t = Vector3::new(t.x * two, t.y * two, t.z * two);
+    let c = cross(&u, &t);
+    let w = q.w;
+    Vector3::new(t.x * w + c.x + v.x, t.y * w + c.y + v.y, t.z * w + c.z + v.z)
+}
+
 /// `R_z ⊗ q` for a rotation `r = (w, 0, 0, z)` about the vertical (hand-written product).
 #[inline(always)]
 pub(crate) fn mul_z<T: Real>(r: &UnitQuaternion<T>, q: &UnitQuaternion<T>) -> UnitQuaternion<T> {
@@ -156,6 +208,26 @@ pub(crate) fn mul_z<T: Real>(r: &UnitQuaternion<T>, q: &UnitQuaternion<T>) -> Un
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_inlined_products_are_nalgebras_bit_for_bit() {
+        // A deterministic spread of rotations and vectors (f64 and f32).
+        let mut x = 0.123_456_789f64;
+        let mut next = || {
+            x = (x * 3.917 + 0.311).fract();
+            x * 4.0 - 2.0
+        };
+        for _ in 0..2000 {
+            let a = UnitQuaternion::from_quaternion(Quaternion::new(next(), next(), next(), next()));
+            let b = UnitQuaternion::from_quaternion(Quaternion::new(next(), next(), next(), next()));
+            let v = Vector3::new(next() * 10.0, next(), next() * 100.0);
+            assert_eq!(umul(&a, &b), a * b);
+            assert_eq!(rotate(&a, &v), a * v);
+            let (a32, v32) = (a.cast::<f32>(), v.cast::<f32>());
+            assert_eq!(umul(&a32, &b.cast::<f32>()), a32 * b.cast::<f32>());
+            assert_eq!(rotate(&a32, &v32), a32 * v32);
+        }
+    }
 
     #[test]
     fn atan2_small_matches_atan2() {

@@ -258,6 +258,28 @@ fn axis_step<T: Real>(p: &RailCoef<T>, a: &mut AxisState<T>, x: T, h: [T; 2], se
     out
 }
 
+impl<T: Real> RailCoef<T> {
+    /// A quiet sample on every axis (the common case, rails learned from the data): no run
+    /// can hold it.
+    #[inline(always)]
+    pub(crate) fn is_quiet(&self, v: &Vector3<T>) -> bool {
+        self.threshold.is_none() && v.iter().all(|x| x.abs() < self.quiet)
+    }
+}
+
+/// [`sensor_step`] of a sample [`RailCoef::is_quiet`] passed: the history moves on, both
+/// runs of every axis end, the counters record an unclipped sample.
+#[inline(always)]
+pub(crate) fn quiet_step<T: Real>(s: &mut RailState<T>, v: &Vector3<T>, counts: &mut ClipCounts) {
+    s.prev = [*v, s.prev[0]];
+    s.seen = (s.seen.min(2) + 1).min(2);
+    for a in &mut s.axes {
+        a.pos.run = 0;
+        a.neg.run = 0;
+    }
+    counts.record(false, 0, 0, 0);
+}
+
 /// Detection over the three axes of a finite sample `v`; records the counters.
 #[inline]
 pub(crate) fn sensor_step<T: Real>(
@@ -266,19 +288,14 @@ pub(crate) fn sensor_step<T: Real>(
     v: &Vector3<T>,
     counts: &mut ClipCounts,
 ) -> [AxisClip; 3] {
+    if c.is_quiet(v) {
+        quiet_step(s, v, counts);
+        return [AxisClip::default(); 3];
+    }
     let (h0, h1) = (s.prev[0], s.prev[1]);
     let seen = s.seen.min(2);
     s.prev = [*v, h0];
     s.seen = (seen + 1).min(2);
-    if c.threshold.is_none() && v.iter().all(|x| x.abs() < c.quiet) {
-        // A quiet sample on every axis (the common case): no run can hold it.
-        for a in &mut s.axes {
-            a.pos.run = 0;
-            a.neg.run = 0;
-        }
-        counts.record(false, 0, 0, 0);
-        return [AxisClip::default(); 3];
-    }
     let z = |v: T| if v.finite() { v } else { T::zero() };
     let h = |i: usize| [z(h0[i]), z(h1[i])];
     let out = [

@@ -37,6 +37,12 @@ pub struct RecoveryCoef<T: Real> {
     pub decay_motion: T,
     /// Square of `qs_rate`, (rad/s)² (NaN when no rate qualifies).
     pub qs_rate2: T,
+    /// `hold_t`, s (0 when negative or not finite).
+    pub hold_t: T,
+    /// `rel_uncertainty` (0 when negative or not finite).
+    pub rel: T,
+    /// `impact_uncertainty`, rad (0 when negative or not finite).
+    pub impact_sigma: T,
 }
 
 fn decay<T: Real>(tau: T, dt: T, zero: T) -> T {
@@ -59,6 +65,9 @@ impl<T: Real> RecoveryCoef<T> {
             decay_motion: decay(p.tau_motion, dt, T::one()),
             // `|ω| < qs_rate` as `|ω|² < qs_rate²` (no rate is below a negative or NaN bound).
             qs_rate2: if p.qs_rate > T::zero() { p.qs_rate * p.qs_rate } else { T::lit(f64::NAN) },
+            hold_t: if p.hold_t.finite() { p.hold_t.max(T::zero()) } else { T::zero() },
+            rel: if p.rel_uncertainty.finite() { p.rel_uncertainty.max(T::zero()) } else { T::zero() },
+            impact_sigma: if p.impact_uncertainty.finite() { p.impact_uncertainty.max(T::zero()) } else { T::zero() },
         }
     }
 }
@@ -98,6 +107,7 @@ pub struct RecoveryIn<T: Real> {
 
 impl<T: Real> RecoveryState<T> {
     /// One step of `dt` seconds.
+    #[inline(always)]
     pub fn step(&mut self, p: &RecoveryParams<T>, c: &RecoveryCoef<T>, x: &RecoveryIn<T>, dt: T) -> RecoveryOut<T> {
         let impact = match x.acc_norm {
             Some(n) => x.acc_clipped || !(n.finite() && n <= p.impact_acc),
@@ -107,7 +117,7 @@ impl<T: Real> RecoveryState<T> {
         self.impact = impact;
         let bad = x.acc_clipped || x.acc_norm.is_none() || (impact && p.impacts_untrusted);
         if bad {
-            self.hold = if p.hold_t.finite() { p.hold_t.max(T::zero()) } else { T::zero() };
+            self.hold = c.hold_t;
         } else {
             self.hold = if self.hold.finite() { (self.hold - dt).max(T::zero()) } else { T::zero() };
         }
@@ -118,12 +128,11 @@ impl<T: Real> RecoveryState<T> {
             && x.acc_norm.is_some_and(|n| (n - p.gravity).abs() < p.qs_acc);
         let mut s = if self.sigma.finite() { self.sigma.max(T::zero()) } else { T::zero() };
         s *= if qs { c.decay_qs } else { c.decay_motion };
-        let rel = if p.rel_uncertainty.finite() { p.rel_uncertainty.max(T::zero()) } else { T::zero() };
         if x.bridged.finite() {
-            s += rel * x.bridged.abs();
+            s += c.rel * x.bridged.abs();
         }
-        if onset && p.impact_uncertainty.finite() {
-            s += p.impact_uncertainty.max(T::zero());
+        if onset {
+            s += c.impact_sigma;
         }
         if !s.finite() {
             s = T::zero();

@@ -2,7 +2,7 @@
 
 use super::bridge::{AxisBridge, BridgeCoef, Phase, FIT_MAX, FIT_MIN};
 use super::centripetal::{solve, LeverState};
-use super::detect::{sensor_step, AxisClip, ClipCounts, RailCoef, RailState};
+use super::detect::{quiet_step, sensor_step, AxisClip, ClipCounts, RailCoef, RailState};
 use super::params::SaturationParams;
 use super::recovery::{RecoveryCoef, RecoveryIn, RecoveryState};
 use crate::quat::integrate_exact;
@@ -239,8 +239,49 @@ impl<T: Real> StageCoef<T> {
         dt: T,
         up: impl FnOnce() -> Option<Vector3<T>>,
     ) -> Bridged<T> {
+        if let Some((d, c)) = &self.0 {
+            if *d == dt {
+                if let Some(out) = quiet(p, c, st, s, dt) {
+                    return out;
+                }
+            }
+        }
         step(p, &mut self.0, st, s, dt, up)
     }
+}
+
+/// [`step`] of the common sample, inlined into the filter: every axis of both sensors
+/// quiet (far below any rail: [`RailCoef::is_quiet`]), no clipped interval open, nothing
+/// for the lever to learn (slower than `lever_min_rate`, or no previous rate). Bit for bit
+/// what `step` does with it (tested); `None` for any other sample. `dt` is the step the
+/// coefficients `c` were derived for (so usable).
+#[inline(always)]
+fn quiet<T: Real>(
+    p: &SaturationParams<T>,
+    c: &Coef<T>,
+    st: &mut SaturationState<T>,
+    s: &Sample<T>,
+    dt: T,
+) -> Option<Bridged<T>> {
+    let g = s.gyr;
+    let ok = c.gyro.is_quiet(&g)
+        && c.acc.is_quiet(&s.acc)
+        && usable3(&s.acc)
+        && (st.prev_gyr.is_none() || g.norm_squared() < c.lever_min_rate2)
+        && st.axes.iter().all(|a| matches!(a.phase, Phase::Idle));
+    if !ok {
+        return None;
+    }
+    quiet_step(&mut st.acc_rails, &s.acc, &mut st.diag.acc);
+    quiet_step(&mut st.gyro_rails, &g, &mut st.diag.gyro);
+    for (a, &x) in st.axes.iter_mut().zip(g.iter()) {
+        a.push(x);
+    }
+    st.prev_gyr = Some(g);
+    st.frame = UnitQuaternion::identity();
+    // `g + 0` as `step` forms it (a −0 rate comes out +0).
+    let out = Bridged { gyr: g + Vector3::zeros(), ..Bridged::default() };
+    Some(finish(p, c, st, out, &g, Some(s.acc.norm()), false, false, dt))
 }
 
 fn step<T: Real>(
@@ -375,17 +416,29 @@ fn step<T: Real>(
     } else {
         integrate_exact(&frame, &out.gyr, dt).unwrap_or(UnitQuaternion::identity())
     };
+    finish(p, c, st, out, &g, acc_ok.then(|| s.acc.norm()), acc_any, any, dt)
+}
+
+/// The recovery signal and the counters of one sample whose rate `out.gyr` is set (the
+/// measured rate `g`; `acc_norm` `None` for an unusable accelerometer).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn finish<T: Real>(
+    p: &SaturationParams<T>,
+    c: &Coef<T>,
+    st: &mut SaturationState<T>,
+    mut out: Bridged<T>,
+    g: &Vector3<T>,
+    acc_norm: Option<T>,
+    acc_any: bool,
+    any: bool,
+    dt: T,
+) -> Bridged<T> {
     let bridged = (out.gyr - g).abs().sum() * dt;
     let r = st.recovery.step(
         &p.recovery,
         &c.rec,
-        &RecoveryIn {
-            acc_norm: acc_ok.then(|| s.acc.norm()),
-            acc_clipped: acc_any,
-            rate2: out.gyr.norm_squared(),
-            bridged,
-            gyro_clipped: any,
-        },
+        &RecoveryIn { acc_norm, acc_clipped: acc_any, rate2: out.gyr.norm_squared(), bridged, gyro_clipped: any },
         dt,
     );
     if r.impact_onset {
@@ -400,4 +453,48 @@ fn step<T: Real>(
     out.recovering = r.recovering;
     out.quasi_static = r.quasi_static;
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_quiet_path_is_bit_for_bit_the_full_step() {
+        // Quiet motion with clipped bursts (gyroscope at ±6 rad/s, accelerometer at ±39 m/s²),
+        // a rest, a −0 rate: every sample through the filter's entry (quiet path first) and
+        // through the full step, outputs and states compared exactly.
+        let p = SaturationParams::<f64>::default();
+        let dt = 0.005;
+        let (mut coef_a, mut st_a) = (StageCoef::default(), SaturationState::default());
+        let (mut coef_b, mut st_b) = (None, SaturationState::default());
+        let mut quiet_taken = 0;
+        for k in 0..6000 {
+            let t = k as f64 * dt;
+            let burst = (t % 10.0) > 6.0 && (t % 10.0) < 7.5;
+            let amp = if burst { 9.0 } else { 0.6 };
+            let clip = |x: f64, r: f64| x.clamp(-r, r);
+            let gyr = Vector3::new(
+                clip(amp * (7.0 * t).sin(), 6.0),
+                0.5 * (0.8 * t).cos(),
+                if t > 25.0 && t < 27.0 { -0.0 } else { 0.1 },
+            );
+            let acc = Vector3::new(clip(if burst { 45.0 * (7.0 * t).cos() } else { 0.3 }, 39.0), 0.2, 9.81);
+            let s = Sample { gyr, acc, mag: None };
+            let up = || Some(Vector3::z());
+            if let Some((d, c)) = &coef_a.0 {
+                let mut probe = st_a;
+                if *d == dt && quiet(&p, c, &mut probe, &s, dt).is_some() {
+                    quiet_taken += 1;
+                }
+            }
+            let a = coef_a.step(&p, &mut st_a, &s, dt, up);
+            let b = step(&p, &mut coef_b, &mut st_b, &s, dt, up);
+            assert_eq!(a, b, "output at sample {k}");
+            assert_eq!(st_a, st_b, "state at sample {k}");
+            assert_eq!(a.gyr.z.to_bits(), b.gyr.z.to_bits(), "the sign of zero at sample {k}");
+        }
+        assert!(st_a.diag.gyro.intervals >= 3 && st_a.diag.acc.intervals >= 3, "{:?}", st_a.diag);
+        assert!(quiet_taken > 4000, "the quiet path ran on {quiet_taken} of 6000 samples");
+    }
 }

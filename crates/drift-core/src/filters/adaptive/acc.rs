@@ -6,7 +6,7 @@ use super::coeffs::Coeffs;
 use super::gyro::Gyro;
 use super::params::AdaptiveParams;
 use super::state::AdaptiveState;
-use crate::quat::small::{exp_small, renormalize, rows_xy, tilt_to_vertical};
+use crate::quat::small::{exp_small, renormalize, rotate, rows_xy, tilt_to_vertical, umul};
 use crate::Real;
 use nalgebra::{UnitQuaternion, Vector3};
 
@@ -47,7 +47,7 @@ pub(super) fn update<T: Real>(
         None => &c.k_acc[g.class.index()],
     };
     // Low-pass the accelerometer in the q_gyr frame (VQF §3.2).
-    let a_e = st.q_gyr * acc;
+    let a_e = rotate(&st.q_gyr, acc);
     // High-impact samples: clip the deviation from the current low-pass value to
     // `acc_reject_th` (a Huber-type limiter). Clipping the deviation vector keeps the filter
     // unbiased for accelerations symmetric about gravity, where dropping samples by |a|
@@ -84,10 +84,10 @@ pub(super) fn update<T: Real>(
         return None;
     }
     // The smallest rotation that makes the filtered vector vertical (VQF §3.2).
-    let a_c = st.q_acc * (lp * (T::one() / n));
+    let a_c = rotate(&st.q_acc, &(lp * (T::one() / n)));
     let e = tilt_to_vertical(&a_c);
-    st.q_acc = renormalize(exp_small(&e) * st.q_acc);
-    let q6 = st.q_acc * st.q_gyr;
+    st.q_acc = renormalize(umul(&exp_small(&e), &st.q_acc));
+    let q6 = umul(&st.q_acc, &st.q_gyr);
     if p.motion_bias && p.separate_heading {
         // The correction is the drift the remaining offset caused, seen through the same
         // low-pass filter as the accelerometer: -e/dt ≈ LP[R](b − b̂). The Kalman update of

@@ -207,23 +207,38 @@ impl<T: Real> Adaptive<T> {
             self.state.coeff_dt = dt;
             self.rebuilds = self.rebuilds.saturating_add(1);
         }
-        let saved = self.state.rollback_point();
-        let window = self.params.motion_gains.then_some(self.state.window);
+        // A sample inside the physical envelope cannot make the state non-finite (from any
+        // state the filter reaches by its updates: `inside_the_envelope_no_step_fails`,
+        // tests/adaptive.rs), so only the others pay for a rollback point (a tenth of the step).
+        let saved = (!within_envelope(s, dt)).then(|| {
+            let window = self.params.motion_gains.then_some(self.state.window);
+            (self.state.rollback_point(), window)
+        });
         let step = self.step_running(s, dt);
         let st = &self.state;
         let ok =
             st.q.coords.iter().all(|v| v.finite()) && finite3(&st.bias.b) && st.delta.finite() && finite3(&st.acc_lp.y);
         if ok && !matches!(step, Step::Skipped(_)) {
-            step
-        } else {
+            return step;
+        }
+        match saved {
             // A skipped step leaves the state as it was (its rest detector and low-pass
             // filters included), whatever part of it ran; the counters record the skip.
-            self.state.roll_back(saved);
-            if let Some(w) = window {
-                self.state.window = w;
+            Some((saved, window)) => {
+                self.state.roll_back(saved);
+                if let Some(w) = window {
+                    self.state.window = w;
+                }
             }
-            Step::Skipped(SkipReason::NonFiniteResult)
+            // Not reached from a fresh start; a state given to `set_state` with values near
+            // overflow may: the filter starts again (counters kept).
+            None => {
+                let diag = self.state.diag;
+                self.state = AdaptiveState::fresh(&self.params, &self.init);
+                self.state.diag = diag;
+            }
         }
+        Step::Skipped(SkipReason::NonFiniteResult)
     }
 
     #[inline(always)]
@@ -248,8 +263,12 @@ impl<T: Real> Adaptive<T> {
             // trusted it carries the inclination alone (`skip_clipped_acc`); while
             // recovering from a gyroscope clip the accelerometer is the only source.
             if p.skip_clipped_acc {
-                let clipped = if b.acc_clipped.iter().any(|&x| x) { T::one() } else { T::zero() };
-                st.acc_clip_frac += (clipped - st.acc_clip_frac) * c.k_clip_frac;
+                let any = b.acc_clipped.iter().any(|&x| x);
+                if any || st.acc_clip_frac != T::zero() {
+                    // (At 0 with nothing clipped the average stays 0.)
+                    let clipped = if any { T::one() } else { T::zero() };
+                    st.acc_clip_frac += (clipped - st.acc_clip_frac) * c.k_clip_frac;
+                }
                 let dense = st.acc_clip_frac >= p.skip_clipped_acc_density;
                 acc_trusted = !(dense && (p.skip_clipped_acc_recovering || !b.recovering));
             }
@@ -273,17 +292,17 @@ impl<T: Real> Adaptive<T> {
                 bridged = Sample { gyr: b.gyr, acc: s.acc, mag: s.mag };
                 s = &bridged;
             }
-            if p.bridge_check {
+            // The check runs while one is open or when the stage changed the rate.
+            if p.bridge_check && (st.check.is_some() || b.gyr != raw.gyr) {
                 let other = if use_bridged { raw.gyr } else { b.gyr };
-                check = Some((other, b.quasi_static));
+                check = Some((other, b.quasi_static, st.q_gyr));
             }
         }
-        let q_gyr_before = st.q_gyr;
         // 1. Gyroscope: rest detection, the offset at rest, the speed class, strapdown.
         let Some(g) = gyro::update(p, c, st, s, dt) else {
             return Step::Skipped(SkipReason::NonFiniteResult);
         };
-        if let Some((other, quasi_static)) = check {
+        if let Some((other, quasi_static, q_gyr_before)) = check {
             // 1b. Which of the two rates kept the inclination (`bridge_check`).
             let x = bridgecheck::Input {
                 q_gyr_before,
@@ -314,6 +333,22 @@ impl<T: Real> Adaptive<T> {
         st.q = mul_z(&st.q_delta, &st.q_acc_gyr(q6));
         step
     }
+}
+
+/// Largest angular rate (rad/s, per axis), specific force (m/s², per axis), field (uT, per
+/// axis) and step (s) of the envelope inside which a step needs no rollback point: far
+/// beyond any sensor (57 000 °/s, 1000 g, 200 times the earth's field) and far below
+/// overflow in `f32`.
+const ENVELOPE: [f64; 4] = [1e3, 1e4, 1e4, 1.0];
+
+/// `s` and `dt` inside [`ENVELOPE`] (NaN is outside).
+#[inline(always)]
+fn within_envelope<T: Real>(s: &Sample<T>, dt: T) -> bool {
+    let inside = |v: &Vector3<T>, m: f64| v.iter().all(|x| x.abs() <= T::lit(m));
+    inside(&s.gyr, ENVELOPE[0])
+        && inside(&s.acc, ENVELOPE[1])
+        && s.mag.as_ref().is_none_or(|m| inside(m, ENVELOPE[2]))
+        && dt <= T::lit(ENVELOPE[3])
 }
 
 /// Index into `Coeffs::k_rec` for the stage's uncertainty `sigma` (rad): the largest `k`

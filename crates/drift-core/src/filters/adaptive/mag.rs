@@ -7,7 +7,7 @@ use super::coeffs::Coeffs;
 use super::gyro::Gyro;
 use super::params::AdaptiveParams;
 use super::state::AdaptiveState;
-use crate::quat::small::{atan2_small, exp_small, renormalize, rot_z, rot_z_step, row_z, wrap};
+use crate::quat::small::{atan2_small, exp_small, renormalize, rot_z, rot_z_step, rotate, row_z, wrap};
 use crate::Real;
 use nalgebra::{UnitQuaternion, Vector3};
 
@@ -42,9 +42,9 @@ pub(super) fn update<T: Real>(
     }
     // The correction in use (none unless the fit found one, or the offline passes set it).
     let m = st.mag_cal.in_use.apply(m);
-    let m_e = q6m * m;
+    let m_e = rotate(&q6m, &m);
     let norm = m_e.norm();
-    let dip = (m_e.z / norm).max(-T::one()).min(T::one()).asin();
+    let dip = crate::trig::asin((m_e.z / norm).max(-T::one()).min(T::one()));
     let factor = if p.mag_rejection { st.mag.update(norm, dip, g.w.norm(), &c.mag, dt) } else { T::one() };
     st.mag_factor = factor;
     let mut k = c.k_mag * factor;
@@ -71,6 +71,12 @@ pub(super) fn update<T: Real>(
         }
     }
     if p.separate_heading {
+        if k == T::zero() {
+            // No correction (the field rejected as disturbed): the heading error is not
+            // needed, only the renormalisation a zero step makes.
+            st.q_delta = rot_z_step(&st.q_delta, T::zero(), false);
+            return Some(q6m);
+        }
         // err = wrap(atan2(m_e.x, m_e.y) - delta): the heading of the field turned by
         // R_z(delta) (cos/sin of delta from q_delta = R_z(delta)).
         let (qw, qz) = (st.q_delta.w, st.q_delta.k);

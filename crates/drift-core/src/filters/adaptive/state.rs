@@ -190,7 +190,7 @@ impl<T: Real> AdaptiveState<T> {
     pub(super) fn q_acc_gyr(&self, cached: Option<UnitQuaternion<T>>) -> UnitQuaternion<T> {
         match cached {
             Some(q) => q,
-            None => self.q_acc * self.q_gyr,
+            None => crate::quat::small::umul(&self.q_acc, &self.q_gyr),
         }
     }
 
