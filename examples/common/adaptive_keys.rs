@@ -60,6 +60,7 @@ pub fn set(p: &mut AdaptiveParams<f64>, key: &str, val: &str) {
         "bridge_gyro" => p.bridge_gyro = b(),
         "bridge_check" => p.bridge_check = b(),
         "rearm_recovery" => p.rearm_recovery = b(),
+        "recovery_average_t" => p.recovery_average_t = f(),
         "offline_refine_max_dps" => p.offline_refine_max = f() * deg,
         "offline_bridge_check" => p.offline_bridge_check = b(),
         "bridge_check_margin_deg" => p.bridge_check_margin = f() * deg,

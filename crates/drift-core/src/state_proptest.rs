@@ -243,6 +243,7 @@ impl Pool {
             coeff_dt: self.t(),
             sat: self.saturation(),
             rec_seeded: self.b(),
+            rec_avg: (self.u(), self.t()),
             acc_clip_frac: self.t(),
             check: if self.b() { Some(self.q()) } else { None },
             prefer_bridged: self.b(),

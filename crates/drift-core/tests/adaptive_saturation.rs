@@ -287,3 +287,30 @@ fn the_offline_refinement_does_not_read_a_clip_as_an_offset() {
     assert!(bound < 0.1, "with it: {bound:.3} °/s");
     assert!(err < 5.0 && err < 0.5 * err_free, "{err:.2}° vs {err_free:.2}°");
 }
+
+/// The swing of `take` clipped at 5 rad/s, followed by a linear acceleration across gravity
+/// that dies out over 50 ms (2 m/s² at the swing's end: `|a|` is within 0.5 m/s² of g, so
+/// the first still samples pass the stage's quasi-static test 11.5° off the vertical).
+/// Returns the inclination error (°) 0.5 s after the swing.
+fn reseed_after_a_settling_push(p: AdaptiveParams<f64>) -> f64 {
+    let mut f = Adaptive::new(p, Init::Fqa);
+    let mut err = Vec::new();
+    for (i, (w, q)) in take(12.0).into_iter().enumerate() {
+        let t = i as f64 * DT - REST_BEFORE - SWING;
+        let push = if t >= 0.0 { 2.0 * (-t / 0.05).exp() } else { 0.0 };
+        let f_earth = Vector3::new(0.0, push, G);
+        let acc = q.inverse_transform_vector(&f_earth);
+        f.update(&Sample::imu([w.clamp(-5.0, 5.0), 0.0, 0.0], [acc.x, acc.y, acc.z]), DT);
+        let up = q.inverse_transform_vector(&Vector3::z());
+        err.push(f.quaternion().inverse_transform_vector(&Vector3::z()).angle(&up).to_degrees());
+    }
+    err[index_after_swing(0.5)]
+}
+
+#[test]
+fn the_reseed_averages_the_still_moment_instead_of_taking_its_first_sample() {
+    let averaged = reseed_after_a_settling_push(AdaptiveParams::default());
+    let single = reseed_after_a_settling_push(AdaptiveParams { recovery_average_t: 0.0, ..AdaptiveParams::default() });
+    assert!(single > 5.0, "the first still sample's tilt stays: {single:.2}°");
+    assert!(averaged < 1.5 && averaged < 0.25 * single, "averaged: {averaged:.2}° against {single:.2}°");
+}

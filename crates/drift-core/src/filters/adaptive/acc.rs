@@ -74,10 +74,21 @@ pub(super) fn update<T: Real>(
         // error: start the filter again from this quasi-static sample (docs/sport.md).
         st.rec_seeded = true;
         st.acc_lp.started = false;
+        st.rec_avg = (0, T::zero());
     }
-    let lp = match init {
-        Some(n) => st.acc_lp.average(&x, n),
-        None => st.acc_lp.step(&x, k),
+    // After a re-seed, the quasi-static samples of the still moment are averaged
+    // (`recovery_average_t`); the first in motion ends the mean.
+    let still = matches!(rec, Some(r) if r.quasi_static);
+    let avg = if still && (reseed || st.rec_avg.0 > 0) && st.rec_avg.1 < p.recovery_average_t {
+        st.rec_avg = (st.rec_avg.0.saturating_add(1), st.rec_avg.1 + dt);
+        Some(st.rec_avg.0)
+    } else {
+        st.rec_avg.0 = 0;
+        None
+    };
+    let lp = match (init, avg) {
+        (Some(n), _) | (None, Some(n)) => st.acc_lp.average(&x, n),
+        (None, None) => st.acc_lp.step(&x, k),
     };
     let n = lp.norm();
     if !(n > T::lit(1e-9) && n.finite()) {

@@ -249,6 +249,13 @@ pub struct AdaptiveParams<T: Real> {
     /// 12.93° (simulated 17.46° → 15.05°, clipped BROAD 10.14° → 10.14°), offline 12.09° →
     /// 10.37° (docs/sport.md).
     pub rearm_recovery: bool,
+    /// Longest time the inclination re-seeded at a still moment of a recovery averages the
+    /// quasi-static samples that follow (the running mean of their specific force, as at
+    /// the start), s; the low-pass filter continues from that mean at the first sample in
+    /// motion. 0 = the re-seed takes its one sample (before 2026-12-25): a still moment's
+    /// first sample passes the stage's test with up to 2 m/s² of linear acceleration across
+    /// gravity (`|a|` within `qs_acc` of g), a tilt of up to 12°.
+    pub recovery_average_t: T,
     /// Hold the accelerometer out of the inclination correction while its clipped samples
     /// are dense (at least `skip_clipped_acc_density` of the recent samples have a
     /// clipped axis) and the stage is not recovering from a gyroscope clip: a clipped
@@ -335,6 +342,7 @@ impl<T: Real> Default for AdaptiveParams<T> {
             bridge_gyro: false,
             bridge_check: true,
             rearm_recovery: true,
+            recovery_average_t: T::one(),
             bridge_check_margin: T::lit(2.0 * DEG),
             offline_bridge_check: true,
             offline_refine_max: T::lit(1.0 * DEG),

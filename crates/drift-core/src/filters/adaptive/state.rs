@@ -70,6 +70,9 @@ pub struct AdaptiveState<T: Real> {
     /// While recovering from a bridged clip: the accelerometer low-pass filter has been
     /// re-seeded at a quasi-static sample (cleared when the recovery ends).
     pub(crate) rec_seeded: bool,
+    /// Samples and seconds of the running mean since the last re-seed
+    /// (`recovery_average_t`); `(0, _)` when none runs.
+    pub(crate) rec_avg: (u32, T),
     /// Fraction of recent accelerometer samples with a clipped axis (exponential average
     /// over `clip_density_tau`; `skip_clipped_acc`).
     pub(crate) acc_clip_frac: T,
@@ -140,6 +143,7 @@ rollback!(
     acc_rejected: u32,
     coeff_dt: T,
     rec_seeded: bool,
+    rec_avg: (u32, T),
     acc_clip_frac: T,
     check: Option<UnitQuaternion<T>>,
     prefer_bridged: bool,
@@ -176,6 +180,7 @@ impl<T: Real> AdaptiveState<T> {
             coeff_dt: T::zero(),
             sat: SaturationState::default(),
             rec_seeded: false,
+            rec_avg: (0, T::zero()),
             acc_clip_frac: T::zero(),
             check: None,
             prefer_bridged: p.bridge_gyro,
@@ -220,6 +225,7 @@ impl<T: Real> AdaptiveState<T> {
                 && self.mag_cal.is_finite()
                 && self.window.is_valid()
                 && self.acc_clip_frac.finite()
+                && self.rec_avg.1.finite()
                 && self.coeff_dt.finite()
                 && self.coeff_dt >= T::zero(),
         )?;
