@@ -101,6 +101,14 @@ impl<T: Real> RestCoeffs<T> {
 /// per refresh instead of per sample).
 pub(crate) const BIAS_REFRESH: u32 = 16;
 
+/// A usable `dt` and a gyro sample within [`MAX_RATE`] on every axis (NaN compares false
+/// and ±inf exceeds the cap: one test refuses all three).
+#[inline(always)]
+fn accepted<T: Real>(s: &Sample<T>, dt: T) -> bool {
+    let cap = T::lit(MAX_RATE);
+    dt_ok(dt) && s.gyr.x.abs() <= cap && s.gyr.y.abs() <= cap && s.gyr.z.abs() <= cap
+}
+
 /// State of the rest detector (`Copy`; save it with `state`, resume with `set_state`).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct RestState<T: Real> {
@@ -146,15 +154,14 @@ impl<T: Real> RestState<T> {
     /// One sample (the accelerometer is tested when usable); returns whether the sensor is
     /// at rest after it. A non-finite or implausible gyro (above [`MAX_RATE`] on an axis) or
     /// a bad `dt` is counted and changes nothing else.
+    /// The low-pass angular rate ([`RestDetector::lowpass_gyr`]) is not stepped here: the
+    /// filters that embed the state do not read it.
     #[inline(always)]
     pub(crate) fn update(&mut self, p: &RestParams<T>, c: &RestCoeffs<T>, s: &Sample<T>, dt: T) -> bool {
-        let cap = T::lit(MAX_RATE);
-        // NaN compares false and ±inf exceeds the cap: one test refuses all three.
-        if !(dt_ok(dt) && s.gyr.x.abs() <= cap && s.gyr.y.abs() <= cap && s.gyr.z.abs() <= cap) {
+        if !accepted(s, dt) {
             self.skipped = self.skipped.saturating_add(1);
             return self.at_rest;
         }
-        self.gyr_lp.step(&s.gyr, &c.k);
         let acc = usable3(&s.acc).then_some(&s.acc);
         // The sample against the run's mean m = S/n, without dividing: |n x − S| ≤ n·th.
         let n = T::lit(self.run_n as f64);
@@ -263,6 +270,9 @@ impl<T: Real> RestDetector<T> {
         if dt_ok(dt) && !same_dt(self.state.lp_dt, dt) {
             self.coeffs = RestCoeffs::new(&self.params, dt);
             self.state.lp_dt = dt;
+        }
+        if accepted(s, dt) {
+            self.state.gyr_lp.step(&s.gyr, &self.coeffs.k);
         }
         self.state.update(&self.params, &self.coeffs, s, dt)
     }

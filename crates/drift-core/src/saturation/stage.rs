@@ -280,8 +280,19 @@ fn quiet<T: Real>(
     st.prev_gyr = Some(g);
     st.frame = UnitQuaternion::identity();
     // `g + 0` as `step` forms it (a −0 rate comes out +0).
-    let out = Bridged { gyr: g + Vector3::zeros(), ..Bridged::default() };
-    Some(finish(p, c, st, out, &g, Some(s.acc.norm()), false, false, dt))
+    let mut out = Bridged { gyr: g + Vector3::zeros(), ..Bridged::default() };
+    let n = s.acc.norm();
+    let r = &st.recovery;
+    let calm = r.sigma == T::zero() && !r.sigma.is_sign_negative() && r.hold == T::zero() && !r.impact;
+    if calm && n <= p.recovery.impact_acc {
+        // No uncertainty, no hold, no impact (nor one now): the recovery signal stays at
+        // rest, and only the quasi-static test is left of its step.
+        out.quasi_static =
+            out.gyr.norm_squared() < c.rec.qs_rate2 && (n - p.recovery.gravity).abs() < p.recovery.qs_acc;
+        out.recovering = T::zero() > p.recovery.threshold;
+        return Some(out);
+    }
+    Some(finish(p, c, st, out, &g, Some(n), false, false, dt))
 }
 
 fn step<T: Real>(
