@@ -110,9 +110,9 @@ fn atan_series<T: Real>(u: T) -> T {
     T::lit(-1.0 / 3.0) + u * p
 }
 
-/// `y.atan2(x)`; for the small angles of a running filter (`x > 0`, `|y| < 0.1 x`) the
+/// `atan2(y, x)`; for the small angles of a running filter (`x > 0`, `|y| < 0.1 x`) the
 /// Taylor series atan(t) = Σ (-1)^k t^(2k+1) / (2k+1), k = 0..7, of t = y / x (truncation
-/// below 1e-17 relative) replaces the transcendental call.
+/// below 1e-17 relative), otherwise [`crate::trig::atan2`] (inlined, one ulp of libm's).
 #[inline(always)]
 pub(crate) fn atan2_small<T: Real>(y: T, x: T) -> T {
     if x > T::zero() && y.abs() < T::lit(0.1) * x {
