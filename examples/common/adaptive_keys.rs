@@ -63,6 +63,7 @@ pub fn set(p: &mut AdaptiveParams<f64>, key: &str, val: &str) {
         "recovery_average_t" => p.recovery_average_t = f(),
         "offline_refine_max_dps" => p.offline_refine_max = f() * deg,
         "offline_bridge_check" => p.offline_bridge_check = b(),
+        "offline_clip_blend" => p.offline_clip_blend = f(),
         "bridge_check_margin_deg" => p.bridge_check_margin = f() * deg,
         "recovery_tau_acc_min" => p.recovery_tau_acc_min = f(),
         "recovery_tau_mag_min" => p.recovery_tau_mag_min = f(),

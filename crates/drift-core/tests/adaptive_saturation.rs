@@ -314,3 +314,48 @@ fn the_reseed_averages_the_still_moment_instead_of_taking_its_first_sample() {
     assert!(single > 5.0, "the first still sample's tilt stays: {single:.2}°");
     assert!(averaged < 1.5 && averaged < 0.25 * single, "averaged: {averaged:.2}° against {single:.2}°");
 }
+
+/// The swing of `take` clipped at 5 rad/s, with a magnetometer, followed by 1.5 s of a turn
+/// about the vertical at 1.2 rad/s (never quasi-static) while the sensor is shaken
+/// horizontally (±4 m/s² at 3.3 Hz), then 2 s at rest. Offline with `offline_clip_blend`
+/// `w`: the RMS error (°) over the turn.
+fn offline_after_a_clip(w: f64) -> f64 {
+    use drift_core::advanced::{estimate_offline, OfflineScratch};
+    use drift_core::Dt;
+    let field = Vector3::new(0.0, 20.0, -40.0);
+    let (mut s, mut truth) = (Vec::new(), Vec::new());
+    let (mut angle, mut yaw): (f64, f64) = (0.0, 0.0);
+    let n = ((REST_BEFORE + SWING + 1.5 + 2.0) / DT).round() as usize;
+    for i in 0..n {
+        let t = i as f64 * DT - REST_BEFORE;
+        let turning = (SWING..SWING + 1.5).contains(&t);
+        let tilt_rate = if (0.0..SWING).contains(&t) { 12.0 * (core::f64::consts::PI * t / SWING).sin() } else { 0.0 };
+        let yaw_rate = if turning { 1.2 } else { 0.0 };
+        angle += tilt_rate * DT;
+        yaw += yaw_rate * DT;
+        let tilt = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), angle);
+        let q = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw) * tilt;
+        // The body rate: the swing's about x, the turn's about the earth vertical.
+        let w = Vector3::new(tilt_rate, 0.0, 0.0) + tilt.inverse_transform_vector(&Vector3::new(0.0, 0.0, yaw_rate));
+        let shake = if turning { 4.0 * (2.0 * core::f64::consts::PI * 3.3 * t).sin() } else { 0.0 };
+        let acc = q.inverse_transform_vector(&Vector3::new(shake, 0.0, G));
+        let m = q.inverse_transform_vector(&field);
+        s.push(Sample::marg(w.map(|x| x.clamp(-5.0, 5.0)).into(), [acc.x, acc.y, acc.z], [m.x, m.y, m.z]));
+        truth.push((q, turning));
+    }
+    let p = AdaptiveParams { offline_clip_blend: w, ..AdaptiveParams::default() };
+    let (mut out, mut var) = (vec![UnitQuaternion::identity(); n], vec![0.0; n]);
+    let (mut bias, mut rest) = (vec![Vector3::zeros(); n], vec![false; n]);
+    let mut scratch = OfflineScratch { var: &mut var, bias: &mut bias, rest: &mut rest };
+    estimate_offline(&p, Init::Fqa, &s, Dt::Fixed(DT), &mut scratch, &mut out);
+    let e: Vec<f64> = out.iter().zip(&truth).filter(|(_, (_, turn))| *turn).map(|(e, (q, _))| e.angle_to(q)).collect();
+    (e.iter().map(|x| x * x).sum::<f64>() / e.len() as f64).sqrt().to_degrees()
+}
+
+#[test]
+fn offline_the_pass_that_has_not_crossed_the_clip_carries_the_orientation_after_it() {
+    let with = offline_after_a_clip(AdaptiveParams::<f64>::default().offline_clip_blend);
+    let without = offline_after_a_clip(0.0);
+    assert!(without > 5.0, "heading confidence only: {without:.2}°");
+    assert!(with < 0.3 * without, "with the clip term: {with:.2}° against {without:.2}°");
+}

@@ -168,6 +168,18 @@ impl<T: Real> Adaptive<T> {
         self.params.saturation_stage.then(|| (self.saturation_diagnostics(), self.bridge_switches()))
     }
 
+    /// The saturation stage's uncertainty of the clipped angle, rad, relative to its
+    /// recovery threshold (0 without the stage or a usable threshold).
+    pub(crate) fn clip_uncertainty(&self) -> T {
+        let th = self.params.saturation.recovery.threshold;
+        let r = self.state.sat.recovery.sigma / th;
+        if self.params.saturation_stage && r.finite() && r > T::zero() {
+            r
+        } else {
+            T::zero()
+        }
+    }
+
     /// `true` while the rest detector reports rest.
     pub fn at_rest(&self) -> bool {
         self.state.rest.at_rest

@@ -230,6 +230,15 @@ pub struct AdaptiveParams<T: Real> {
     /// online pass runs it with `bridge_check`). Default `true` (sport suite offline 11.21°
     /// → 10.37°).
     pub offline_bridge_check: bool,
+    /// Weight of the saturation stage's uncertainty in the offline blend: each pass's
+    /// variance grows by `(w · σ / σ₀)²` (σ the stage's uncertainty of the clipped angle,
+    /// σ₀ its recovery threshold), so that after a clip the pass that has not yet crossed
+    /// it (the backward one) carries the orientation until the other has recovered; used
+    /// only on takes with a magnetometer. Default 10 (sport suite offline 9.65° → 7.62°,
+    /// simulated ±500 °/s 16.97° → 10.62°, clipped BROAD 8.14° → 7.77°; 0.1 / 1 / 3 / 30:
+    /// 8.96 / 7.97 / 7.75 / 7.59; without a magnetometer 16.66° → 17.37°, so not there;
+    /// docs/sport.md). 0 = heading confidence only (the default before).
+    pub offline_clip_blend: T,
     /// Largest offset shift the offline refinement in motion accepts, rad/s (its step 4;
     /// a larger mean correction rate is the motion's, not an offset, and ends the
     /// refinement). Default 1 °/s: every BROAD, sim and rates take stays below 0.2 °/s
@@ -345,6 +354,7 @@ impl<T: Real> Default for AdaptiveParams<T> {
             recovery_average_t: T::one(),
             bridge_check_margin: T::lit(2.0 * DEG),
             offline_bridge_check: true,
+            offline_clip_blend: T::lit(10.0),
             offline_refine_max: T::lit(1.0 * DEG),
             skip_clipped_acc: true,
             skip_clipped_acc_recovering: false,

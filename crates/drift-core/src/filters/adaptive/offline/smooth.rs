@@ -27,10 +27,14 @@ pub(super) fn smooth<T: Real>(
     let n = samples.len();
     let fixed = *fixed;
     let tau = if fixed.tau_mag > T::zero() { fixed.tau_mag } else { T::one() };
+    // The clip term needs the field: without it the backward pass's heading is the forward
+    // pass's end, and switching passes around each clip moves the heading (sport suite 6D,
+    // `offline_clip_blend` 10: 16.66° → 17.37°, docs/sport.md).
+    let clip = if samples.iter().any(|s| s.mag.is_some()) { fixed.offline_clip_blend } else { T::zero() };
     let mut f = Adaptive::new(fixed, init);
     f.set_mag_correction(mag_cal);
     let mut first_ref = None;
-    let mut conf = Confidence::new(tau);
+    let mut conf = Confidence::new(tau, clip);
     for (i, (((s, b), o), v)) in samples.iter().zip(bias.iter()).zip(out.iter_mut()).zip(var.iter_mut()).enumerate() {
         f.set_bias(*b, T::zero());
         f.update(s, dt.at(i));
@@ -47,7 +51,7 @@ pub(super) fn smooth<T: Real>(
     let mut g = Adaptive::new(fixed, Init::Given(out[n - 1]));
     g.set_mag_correction(mag_cal);
     g.set_mag_reference(first_ref);
-    let mut conf = Confidence::new(tau);
+    let mut conf = Confidence::new(tau, clip);
     for i in (0..n).rev() {
         let (s, j) = reversed(samples, i);
         // That step lasted dt[j] (the time from sample i to sample j = i + 1).
@@ -74,9 +78,11 @@ pub(super) fn reversed<T: Real>(samples: &[Sample<T>], i: usize) -> (Sample<T>, 
     (Sample { gyr: -samples[j].gyr, acc: samples[i].acc, mag: samples[i].mag }, j)
 }
 
-/// A pass's relative heading variance: it grows linearly with the time since the heading
+/// A pass's relative variance: the heading's grows linearly with the time since the heading
 /// was last corrected by a trusted field, `1 + age / tau`, and is inflated while the pass
-/// has only just started, by `1 / (1 - exp(-t / tau))`. Linear in age, the inverse-variance
+/// has only just started, by `1 / (1 - exp(-t / tau))`; the saturation stage's uncertainty
+/// of a clipped angle adds `(offline_clip_blend · σ / σ₀)²`, so that the pass that has
+/// not crossed the clip yet carries the orientation until the other has recovered. Linear in age, the inverse-variance
 /// blend of a forward and a backward pass cancels a constant-rate heading drift across a
 /// disturbed stretch exactly (the forward error grows as r·age_f, the backward one as
 /// -r·age_b).
@@ -84,11 +90,14 @@ struct Confidence<T: Real> {
     age: T,
     run: T,
     inv_tau: T,
+    /// `offline_clip_blend` (0 when not finite or negative).
+    clip: T,
 }
 
 impl<T: Real> Confidence<T> {
-    fn new(tau: T) -> Self {
-        Self { age: T::zero(), run: T::zero(), inv_tau: T::one() / tau }
+    fn new(tau: T, clip: T) -> Self {
+        let clip = if clip.finite() && clip > T::zero() { clip } else { T::zero() };
+        Self { age: T::zero(), run: T::zero(), inv_tau: T::one() / tau, clip }
     }
 
     /// One step of `dt` s (a bad `dt`, which the filter skipped, adds no time).
@@ -102,6 +111,7 @@ impl<T: Real> Confidence<T> {
         }
         let a = self.age * self.inv_tau;
         let start = T::one() - (-self.run * self.inv_tau).exp();
-        (T::one() + a) / start.max(T::lit(1e-6))
+        let u = self.clip * f.clip_uncertainty();
+        (T::one() + a) / start.max(T::lit(1e-6)) + u * u
     }
 }
