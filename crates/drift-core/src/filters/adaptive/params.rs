@@ -261,9 +261,11 @@ pub struct AdaptiveParams<T: Real> {
     /// Longest time the inclination re-seeded at a still moment of a recovery averages the
     /// quasi-static samples that follow (the running mean of their specific force, as at
     /// the start), s; the low-pass filter continues from that mean at the first sample in
-    /// motion. 0 = the re-seed takes its one sample (before 2026-12-25): a still moment's
-    /// first sample passes the stage's test with up to 2 m/s² of linear acceleration across
-    /// gravity (`|a|` within `qs_acc` of g), a tilt of up to 12°.
+    /// motion. Default 1 (sport suite 12.34° → 12.20°, offline 9.74° → 9.65°; 0.3 and
+    /// 1-3.5 give the same; nothing changes where nothing clips; docs/sport.md). 0 = the
+    /// re-seed takes its one sample (the default before): a still moment's first sample
+    /// passes the stage's test with up to 2 m/s² of linear acceleration across gravity
+    /// (`|a|` within `qs_acc` of g), a tilt of up to 12°.
     pub recovery_average_t: T,
     /// Hold the accelerometer out of the inclination correction while its clipped samples
     /// are dense (at least `skip_clipped_acc_density` of the recent samples have a

@@ -80,12 +80,12 @@ pub(super) fn reversed<T: Real>(samples: &[Sample<T>], i: usize) -> (Sample<T>, 
 
 /// A pass's relative variance: the heading's grows linearly with the time since the heading
 /// was last corrected by a trusted field, `1 + age / tau`, and is inflated while the pass
-/// has only just started, by `1 / (1 - exp(-t / tau))`; the saturation stage's uncertainty
-/// of a clipped angle adds `(offline_clip_blend · σ / σ₀)²`, so that the pass that has
-/// not crossed the clip yet carries the orientation until the other has recovered. Linear in age, the inverse-variance
+/// has only just started, by `1 / (1 - exp(-t / tau))`. Linear in age, the inverse-variance
 /// blend of a forward and a backward pass cancels a constant-rate heading drift across a
 /// disturbed stretch exactly (the forward error grows as r·age_f, the backward one as
-/// -r·age_b).
+/// -r·age_b). The saturation stage's uncertainty of a clipped angle adds
+/// `(offline_clip_blend · σ / σ₀)²`, so that the pass that has not crossed the clip yet
+/// carries the orientation until the other has recovered.
 struct Confidence<T: Real> {
     age: T,
     run: T,
