@@ -105,6 +105,13 @@ pub struct RecoveryIn<T: Real> {
     pub gyro_clipped: bool,
 }
 
+/// The motion part of the quasi-static test: `|ω|² < qs_rate²` and `| |a| − g | < qs_acc`
+/// (the accelerometer trusted and the gyroscope unclipped are the caller's part).
+#[inline(always)]
+pub(crate) fn slow_and_level<T: Real>(p: &RecoveryParams<T>, c: &RecoveryCoef<T>, rate2: T, acc_norm: T) -> bool {
+    rate2 < c.qs_rate2 && (acc_norm - p.gravity).abs() < p.qs_acc
+}
+
 impl<T: Real> RecoveryState<T> {
     /// One step of `dt` seconds.
     #[inline(always)]
@@ -122,10 +129,7 @@ impl<T: Real> RecoveryState<T> {
             self.hold = if self.hold.finite() { (self.hold - dt).max(T::zero()) } else { T::zero() };
         }
         let untrusted = bad || self.hold > T::zero();
-        let qs = !untrusted
-            && !x.gyro_clipped
-            && x.rate2 < c.qs_rate2
-            && x.acc_norm.is_some_and(|n| (n - p.gravity).abs() < p.qs_acc);
+        let qs = !untrusted && !x.gyro_clipped && x.acc_norm.is_some_and(|n| slow_and_level(p, c, x.rate2, n));
         let mut s = if self.sigma.finite() { self.sigma.max(T::zero()) } else { T::zero() };
         s *= if qs { c.decay_qs } else { c.decay_motion };
         if x.bridged.finite() {

@@ -4,7 +4,7 @@ use super::bridge::{AxisBridge, BridgeCoef, Phase, FIT_MAX, FIT_MIN};
 use super::centripetal::{solve, LeverState};
 use super::detect::{quiet_step, sensor_step, AxisClip, ClipCounts, RailCoef, RailState};
 use super::params::SaturationParams;
-use super::recovery::{RecoveryCoef, RecoveryIn, RecoveryState};
+use super::recovery::{slow_and_level, RecoveryCoef, RecoveryIn, RecoveryState};
 use crate::quat::integrate_exact;
 use crate::sample::{dt_ok, finite3, usable3, Sample};
 use crate::Real;
@@ -287,8 +287,7 @@ fn quiet<T: Real>(
     if calm && n <= p.recovery.impact_acc {
         // No uncertainty, no hold, no impact (nor one now): the recovery signal stays at
         // rest, and only the quasi-static test is left of its step.
-        out.quasi_static =
-            out.gyr.norm_squared() < c.rec.qs_rate2 && (n - p.recovery.gravity).abs() < p.recovery.qs_acc;
+        out.quasi_static = slow_and_level(&p.recovery, &c.rec, out.gyr.norm_squared(), n);
         out.recovering = T::zero() > p.recovery.threshold;
         return Some(out);
     }
